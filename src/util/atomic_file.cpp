@@ -72,8 +72,8 @@ AtomicFile::AtomicFile(std::string final_path) : final_path_(std::move(final_pat
         std::error_code ec;
         fs::create_directories(folder, ec);
         if (ec)
-            throw std::runtime_error(
-                fmt::format("cannot create output folder \"{}\": {}", folder.string(), ec.message()));
+            throw std::runtime_error(fmt::format("cannot create output folder \"{}\": {}",
+                                                 folder.string(), ec.message()));
     }
     fs::path temp = folder / fmt::format(".{}.tmp-{}-{}{}", final_fs.stem().string(), getpid(),
                                          g_counter.fetch_add(1), final_fs.extension().string());
@@ -106,8 +106,8 @@ void AtomicFile::Commit() {
     if (std::rename(temp_path_.c_str(), final_path_.c_str()) != 0) {
         int rename_errno = errno;
         unlink(temp_path_.c_str());
-        throw std::runtime_error(
-            fmt::format("cannot move output into place as \"{}\": {}", final_path_, std::strerror(rename_errno)));
+        throw std::runtime_error(fmt::format("cannot move output into place as \"{}\": {}",
+                                             final_path_, std::strerror(rename_errno)));
     }
     committed_ = true;
 }
@@ -121,7 +121,11 @@ void InstallInterruptCleanup(bool graceful) {
     sigaction(SIGTERM, &action, nullptr);
 }
 
-bool StopRequested() { return g_stop_signal.load() != 0; }
-int StopSignal() { return g_stop_signal.load(); }
+bool StopRequested() {
+    return g_stop_signal.load() != 0;
+}
+int StopSignal() {
+    return g_stop_signal.load();
+}
 
 }  // namespace smear

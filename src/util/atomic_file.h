@@ -8,7 +8,7 @@
 namespace smear {
 
 class AtomicFile {
-public:
+  public:
     // Creates the final path's folder if needed. Throws std::runtime_error
     // naming the folder when it cannot be created or written.
     explicit AtomicFile(std::string final_path);
@@ -25,7 +25,7 @@ public:
     // std::runtime_error (and removes the temporary) on failure.
     void Commit();
 
-private:
+  private:
     std::string final_path_;
     std::string temp_path_;
     bool committed_ = false;

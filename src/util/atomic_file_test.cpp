@@ -1,12 +1,11 @@
 #include "util/atomic_file.h"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <filesystem>
-#include <fmt/format.h>
-
 #include <fstream>
 #include <stdexcept>
 
@@ -34,7 +33,8 @@ TEST(AtomicFile, CommitMovesTheFileIntoPlaceAndCreatesFolders) {
     }
     ASSERT_TRUE(fs::exists(target));
     EXPECT_EQ(fs::file_size(target), 6u);
-    EXPECT_EQ(std::distance(fs::directory_iterator(target.parent_path()), fs::directory_iterator{}), 1);
+    EXPECT_EQ(std::distance(fs::directory_iterator(target.parent_path()), fs::directory_iterator{}),
+              1);
     fs::remove_all(dir);
 }
 

@@ -31,12 +31,12 @@ struct Diagnostic {
 // Thrown by loaders after collecting every error they could find in a file,
 // so a user fixes them all in one pass rather than one per run.
 class DiagnosticError : public std::runtime_error {
-public:
+  public:
     explicit DiagnosticError(std::vector<Diagnostic> diagnostics);
     explicit DiagnosticError(Diagnostic diagnostic);
     const std::vector<Diagnostic>& diagnostics() const { return diagnostics_; }
 
-private:
+  private:
     std::vector<Diagnostic> diagnostics_;
 };
 

@@ -34,14 +34,16 @@ Placeholder FindPlaceholder(std::string_view pattern) {
             bool zero_pad = j < pattern.size() && pattern[j] == '0';
             while (j < pattern.size() && pattern[j] >= '0' && pattern[j] <= '9') ++j;
             if (j >= pattern.size() || pattern[j] != 'd')
-                throw std::invalid_argument(fmt::format(
-                    "output pattern \"{}\": '%' at column {} must be a frame number like %04d (write %% for a literal percent sign)",
-                    pattern, i + 1));
+                throw std::invalid_argument(
+                    fmt::format("output pattern \"{}\": '%' at column {} must be a frame number "
+                                "like %04d (write %% for a literal percent sign)",
+                                pattern, i + 1));
             int width = 0;
             if (j > i + 1) width = std::atoi(std::string(pattern.substr(i + 1, j - i - 1)).c_str());
             if (!zero_pad && width > 0)
-                throw std::invalid_argument(fmt::format(
-                    "output pattern \"{}\": frame numbers are zero padded; write %0{}d", pattern, width));
+                throw std::invalid_argument(
+                    fmt::format("output pattern \"{}\": frame numbers are zero padded; write %0{}d",
+                                pattern, width));
             found = {i, j + 1 - i, width};
             ++count;
             i = j + 1;
@@ -53,8 +55,8 @@ Placeholder FindPlaceholder(std::string_view pattern) {
         throw std::invalid_argument(fmt::format(
             "output pattern \"{}\" has no frame number: add #### or %04d where it goes", pattern));
     if (count > 1)
-        throw std::invalid_argument(
-            fmt::format("output pattern \"{}\" has {} frame numbers; it needs exactly one", pattern, count));
+        throw std::invalid_argument(fmt::format(
+            "output pattern \"{}\" has {} frame numbers; it needs exactly one", pattern, count));
     return found;
 }
 
@@ -69,7 +71,9 @@ std::string Unescape(std::string_view text) {
 
 }  // namespace
 
-void ValidateFramePattern(std::string_view pattern) { FindPlaceholder(pattern); }
+void ValidateFramePattern(std::string_view pattern) {
+    FindPlaceholder(pattern);
+}
 
 std::string ExpandFramePattern(std::string_view pattern, int frame) {
     const Placeholder p = FindPlaceholder(pattern);

@@ -23,11 +23,13 @@ TEST(ExpandFramePattern, TableOfCases) {
         {"spin.####.exr", -1, "spin.-0001.exr"},
         {"f####", 0, "f0000"},
     };
-    for (const Case& c : cases) EXPECT_EQ(ExpandFramePattern(c.pattern, c.frame), c.expected) << c.pattern;
+    for (const Case& c : cases)
+        EXPECT_EQ(ExpandFramePattern(c.pattern, c.frame), c.expected) << c.pattern;
 }
 
 TEST(ValidateFramePattern, RejectsPatternsWithoutExactlyOneFrameNumber) {
-    const char* bad[] = {"out/spin.exr", "a.##.b.##.exr", "a.%4d.exr", "a.%x.exr", "a.%04d.%d.exr", "50%.exr"};
+    const char* bad[] = {"out/spin.exr", "a.##.b.##.exr", "a.%4d.exr",
+                         "a.%x.exr",     "a.%04d.%d.exr", "50%.exr"};
     for (const char* pattern : bad) {
         EXPECT_THROW(ValidateFramePattern(pattern), std::invalid_argument) << pattern;
     }

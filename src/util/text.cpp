@@ -1,7 +1,8 @@
 #include "util/text.h"
 
-#include <algorithm>
 #include <fmt/format.h>
+
+#include <algorithm>
 #include <vector>
 
 namespace smear {
@@ -39,7 +40,8 @@ std::optional<std::string> ClosestMatch(std::string_view word,
 }
 
 std::string DidYouMean(std::string_view word, std::span<const std::string_view> candidates) {
-    if (auto match = ClosestMatch(word, candidates)) return fmt::format(" (did you mean \"{}\"?)", *match);
+    if (auto match = ClosestMatch(word, candidates))
+        return fmt::format(" (did you mean \"{}\"?)", *match);
     return {};
 }
 

@@ -14,11 +14,16 @@ TEST(EditDistance, TableOfCases) {
         int distance;
     };
     const Case cases[] = {
-        {"", "", 0},          {"abc", "", 3},          {"", "abc", 3},
-        {"spp", "spp", 0},    {"posiiton", "position", 2}, {"kitten", "sitting", 3},
+        {"", "", 0},
+        {"abc", "", 3},
+        {"", "abc", 3},
+        {"spp", "spp", 0},
+        {"posiiton", "position", 2},
+        {"kitten", "sitting", 3},
         {"shuter", "shutter", 1},
     };
-    for (const Case& c : cases) EXPECT_EQ(EditDistance(c.a, c.b), c.distance) << c.a << " vs " << c.b;
+    for (const Case& c : cases)
+        EXPECT_EQ(EditDistance(c.a, c.b), c.distance) << c.a << " vs " << c.b;
 }
 
 TEST(DidYouMean, SuggestsOnlyPlausibleTypos) {
