@@ -8,10 +8,9 @@
 // ends heading straight at its neighbour. Bezier keys give explicit tangents;
 // a missing tangent falls back to the Catmull-Rom one.
 
+#include <glm/glm.hpp>
 #include <optional>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 namespace smear::anim {
 
@@ -46,12 +45,19 @@ public:
     PathKind kind() const { return kind_; }
     const std::vector<PathKey>& keys() const { return keys_; }
 
-    // U is clamped to [0, ParameterEnd()].
+    // U is clamped to [0, ParameterEnd()]. At an integer U the derivatives are
+    // those of segment U (the right-hand ones), at ParameterEnd() the last
+    // segment's. Step's derivatives are zero. Centripetal segments are
+    // parametrised by their knot interval d_i = |P_{i+1} - P_i|^0.5, so the
+    // curve is C1 in the knot parameter but only G1 in U: dP/dU jumps by the
+    // ratio d_i / d_{i-1} at key i (the direction does not).
     glm::dvec3 Evaluate(double U) const;
     glm::dvec3 Derivative(double U) const;        // dP/dU
     glm::dvec3 SecondDerivative(double U) const;  // d²P/dU²
 
     // The cubic of segment i in Hermite form (p0, p1 and tangents per unit u).
+    // Step segments hold p0 but record the chord (m0 = m1 = p1 - p0) so that
+    // ArcLength measures the distance their jumps cover.
     struct Segment {
         glm::dvec3 p0, p1, m0, m1;
     };

@@ -27,8 +27,12 @@ struct AdaptiveResampling {
 // The fewest equidistant steps (min_steps..max_steps) whose piecewise motion
 // (Interpolate between neighbours, as Embree blends) stays within `tolerance`
 // world units of the true motion at every corner of `local_bounds`, checked at
-// dense times between steps. Falls back to max_steps, reporting the deviation
-// it reaches, when even that is not enough.
+// dense times between steps (16 per interval; a count is accepted at
+// tolerance * (1 - 1/64) so the peak between check times stays under
+// `tolerance`). Every count from min_steps up is tried, so the answer is the
+// fewest. Falls back to max_steps, reporting the deviation it reaches, when
+// even that is not enough. Throws AnimError on a non-positive tolerance,
+// t1 < t0 or 1 > min_steps > max_steps.
 AdaptiveResampling ResampleWithinTolerance(const TransformAt& motion, double t0, double t1,
                                            const Bounds3& local_bounds, double tolerance,
                                            int min_steps = 2, int max_steps = 129);

@@ -32,7 +32,9 @@ glm::dmat3 ToRotationMatrix(const Quat& q);
 Quat QuatFromRotationMatrix(const glm::dmat3& m, double tolerance = 1e-6);
 
 // m = rotation * stretch with stretch symmetric positive semi-definite
-// (Shoemake & Duff 1992). Throws AnimError for singular m.
+// (Shoemake & Duff 1992). Throws AnimError for singular m. For det(m) < 0
+// (a mirror) the rotation stays proper and the stretch is negated, carrying
+// the reflection: rotation * stretch == m still holds.
 struct PolarDecomposition {
     glm::dmat3 rotation;
     glm::dmat3 stretch;
@@ -49,7 +51,7 @@ enum class EulerConvention { Extrinsic, Intrinsic };
 Quat QuatFromEuler(const glm::dvec3& radians_xyz, EulerOrder order,
                    EulerConvention convention = EulerConvention::Extrinsic);
 // Angles (per axis, x y z) that give q back with QuatFromEuler; at gimbal lock
-// the third angle is set to zero.
+// the third angle (about the order's last-named axis) is set to zero.
 glm::dvec3 ToEuler(const Quat& q, EulerOrder order,
                    EulerConvention convention = EulerConvention::Extrinsic);
 
@@ -57,12 +59,13 @@ glm::dvec3 ToEuler(const Quat& q, EulerOrder order,
 Quat AlignHemisphere(const Quat& q, const Quat& reference);
 
 // Rotation angle between two orientations, in [0, pi], computed as
-// 2 atan2(|q0 - q1|, |q0 + q1|) after alignment (exact near identity).
+// 4 atan2(|q0 - q1|, |q0 + q1|) after alignment (exact near identity; the
+// 4D angle between the unit quaternions is half the rotation angle).
 double AngleBetween(const Quat& q0, const Quat& q1);
 
 // Shortest-path spherical linear interpolation (Shoemake 1985): constant
 // angular velocity, q1 flipped onto q0's hemisphere, nlerp when the angle is
-// too small to divide by.
+// too small to divide by. q0, q1 unit; throws AnimError for a non-finite u.
 Quat Slerp(double u, const Quat& q0, const Quat& q1);
 // The long way round; exists only for figures and for tests that prove the
 // regression suite notices a wrong arc.
@@ -72,7 +75,9 @@ Quat Log(const Quat& q);  // of a unit quaternion: (0, axis * angle/2)
 Quat Exp(const Quat& q);  // of a pure quaternion
 
 // Squad (Shoemake): C1 through every key. Control point for key i from its
-// neighbours, all three already on one hemisphere.
+// neighbours, all three already on one hemisphere. The slerps inside Squad
+// follow the arcs as given (no hemisphere flip, as Shoemake defines it), so
+// align the key sequence beforehand.
 Quat SquadControlPoint(const Quat& previous, const Quat& current, const Quat& next);
 Quat Squad(double u, const Quat& q0, const Quat& q1, const Quat& s0, const Quat& s1);
 
