@@ -1,0 +1,115 @@
+#pragma once
+// The scene's lights: selection, sampling, and the analytic parts (sphere
+// lights, environment, sun discs) that are not Embree geometry.
+//
+// Light sampling is one mixture density over directions: q(wi) = sum over lights
+// k of P(k) * pdf_k(wi). Sample() picks k with probability P(k), samples a direction
+// from light k, and then reports the TOTAL light radiance arriving along that
+// direction (the nearest sphere light, else environment + sun discs) with
+// pdf = q(wi) = Pdf(p, wi). This stays unbiased where lights overlap as seen from p
+// (a sphere in front of the environment or of another sphere) and gives the MIS
+// weight the same density a BSDF-sampled ray sees, which is what Pdf() returns.
+// The integrator only needs to test Embree occlusion up to LightSample::distance.
+//
+// Selection probability, proportional to an estimate of power:
+//   sphere: power * luminance(color);
+//   directional: irradiance * luminance(color);
+//   environment: pi * intensity * luminance(color) * mean map luminance (the
+//   irradiance it delivers to a surface; a constant environment has mean 1).
+// Sphere lights' power (watts) and the infinite lights' irradiance (W/m^2) are
+// not comparable without the scene's size, so when both kinds exist each kind
+// gets half of the probability, shared within the kind by the estimates above.
+// Lights whose estimate is 0 are never chosen (they emit nothing).
+
+#include <glm/glm.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "render/sampling.h"
+#include "scene/scene.h"
+
+namespace smear::render {
+
+struct LightSample {
+    glm::dvec3 wi;        // world, unit, from the shading point towards the light
+    double distance;      // to the light surface (infinity for directional/environment)
+    glm::dvec3 radiance;  // arriving along -wi (unoccluded)
+    double pdf;           // solid-angle pdf INCLUDING the light-selection probability
+    bool is_delta;        // directional with angle 0
+};
+struct LightHit {
+    double distance;
+    glm::dvec3 radiance;
+    int light_index;  // index into the vector the LightSet was built from
+};
+
+// Equirectangular mapping (+Y up, u = 0.5 facing -Z, u growing towards +X,
+// v = 0 at +Y): theta = pi v, phi = 2 pi (u - 0.5),
+// d = (sin theta sin phi, cos theta, -sin theta cos phi).
+glm::dvec3 EquirectDirection(glm::dvec2 uv);
+glm::dvec2 EquirectUv(const glm::dvec3& d);  // d unit; u, v in [0,1]
+
+double Luminance(const glm::dvec3& rgb);  // Rec. 709 / sRGB primaries
+
+class LightSet {
+public:
+    // Environment maps (lat-long EXR/HDR via OIIO, equirectangular, +Y up, u=0.5 facing -Z) are
+    // read here and importance-sampled with a 2-D piecewise-constant distribution (sin(theta)
+    // weighted). Throws std::runtime_error with the file name when a map cannot be read.
+    // Throws std::invalid_argument (with the light's file position) for values no
+    // light can have: radius <= 0, negative power/irradiance/intensity/colour,
+    // directional angle outside [0, pi), a zero direction, more than one environment.
+    explicit LightSet(const std::vector<scene::Light>& lights);
+    bool empty() const;  // no light that can be sampled (none, or all emit nothing)
+    // Chooses a light (probability proportional to an estimate of its power) and samples it.
+    // nullopt when the set is empty or nothing arrives along the sampled direction.
+    std::optional<LightSample> Sample(const glm::dvec3& p, double u_choice, glm::dvec2 u) const;
+    // Pdf (solid angle, including selection) that Sample would produce direction wi from p,
+    // for MIS when a BSDF-sampled ray reaches a light. 0 for delta lights.
+    double Pdf(const glm::dvec3& p, const glm::dvec3& wi) const;
+    // Sphere lights are not Embree geometry: rays test them here analytically.
+    // Nearest hit with 0 < t < t_max along o + t d (d need not be unit; distance is that t).
+    // A sphere emits the same radiance from both faces, so a ray starting inside
+    // one sees its inner surface.
+    std::optional<LightHit> IntersectSpheres(const glm::dvec3& o, const glm::dvec3& d,
+                                             double t_max) const;
+    // Radiance from the environment (constant or map) and directional lights with angle > 0
+    // for a ray escaping the scene in direction d.
+    glm::dvec3 Escaped(const glm::dvec3& d) const;
+
+    // Selection probability of light `index` (into the constructor's vector).
+    double SelectionProbability(int index) const;
+
+private:
+    struct Entry {
+        scene::Light::Type type;
+        int index;            // into the constructor's vector
+        glm::dvec3 radiance;  // sphere: surface radiance; directional: radiance in the cone
+                              // (irradiance when delta); environment: colour * intensity
+        glm::dvec3 position{0.0};
+        double radius = 0.0;
+        glm::dvec3 to_light{0.0};  // directional: unit, towards the light (-direction)
+        double cos_half_angle = 1.0;
+        double one_minus_cos_half_angle = 0.0;
+        bool is_delta = false;
+        double select_pdf = 0.0;
+    };
+    struct EnvironmentMap {
+        int width = 0;
+        int height = 0;
+        std::vector<glm::dvec3> texels;  // row-major, row 0 = top (+Y)
+        PiecewiseConstant2D distribution;
+        glm::dvec3 Lookup(glm::dvec2 uv) const;
+    };
+
+    double EntryPdf(const Entry& e, const glm::dvec3& p, const glm::dvec3& wi) const;
+    glm::dvec3 EnvironmentRadiance(const glm::dvec3& d) const;
+
+    std::vector<Entry> entries_;
+    std::vector<double> select_cdf_;  // over entries_, size entries_.size() + 1
+    int environment_ = -1;            // into entries_
+    std::optional<EnvironmentMap> env_map_;
+};
+
+}  // namespace smear::render
