@@ -4,11 +4,10 @@
 // live in loader.h.
 
 #include <cstdint>
+#include <glm/glm.hpp>
 #include <optional>
 #include <string>
 #include <vector>
-
-#include <glm/glm.hpp>
 
 #include "anim/track.h"
 #include "util/fileloc.h"
@@ -83,9 +82,9 @@ struct Light {
 struct Mesh {
     std::string path;  // absolute
     std::vector<glm::vec3> positions;
-    std::vector<glm::vec3> normals;    // per vertex, empty when the file has none
-    std::vector<glm::vec2> uvs;        // per vertex, empty when the file has none
-    std::vector<uint32_t> indices;     // 3 per triangle
+    std::vector<glm::vec3> normals;       // per vertex, empty when the file has none
+    std::vector<glm::vec2> uvs;           // per vertex, empty when the file has none
+    std::vector<uint32_t> indices;        // 3 per triangle
     std::vector<int> triangle_materials;  // index into Mesh::materials per triangle
     std::vector<Material> materials;      // from the OBJ's .mtl (at least one default)
     glm::vec3 bounds_lower{0.0f};
@@ -104,7 +103,7 @@ struct Object {
 
 struct Camera {
     double fov_y = 0.6981317007977318;  // radians (40 degrees); vertical field of view
-    anim::Track track;                   // camera-to-world; the camera looks down -Z
+    anim::Track track;                  // camera-to-world; the camera looks down -Z
     FileLoc loc;
 };
 
@@ -117,6 +116,9 @@ struct Scene {
     std::vector<Material> materials;
     std::vector<Light> lights;
     std::vector<Object> objects;  // parents before children
+    // Messages that did not stop loading (OBJ warnings, unused keys); the
+    // commands print them.
+    std::vector<Diagnostic> warnings;
 
     int FindObject(const std::string& name) const;  // -1 if none
     // The object's transform in world space at `time`: its track composed

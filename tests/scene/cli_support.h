@@ -1,0 +1,75 @@
+#pragma once
+// Helpers for tests that drive the smear binary.
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+namespace smear::test {
+
+struct RunResult {
+    int exit_code = -1;
+    std::string out;
+    std::string err;
+};
+
+inline std::string ReadFile(const std::filesystem::path& path) {
+    std::ifstream in(path);
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+}
+
+class TempDir {
+public:
+    explicit TempDir(const std::string& tag) {
+        std::mt19937_64 rng(123456789);
+        path_ = std::filesystem::temp_directory_path() /
+                ("smear_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(rng()));
+        std::filesystem::create_directories(path_ / "meshes");
+        Write("meshes/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    }
+    ~TempDir() {
+        std::error_code ec;
+        std::filesystem::remove_all(path_, ec);
+    }
+    std::string Write(const std::string& name, const std::string& text) const {
+        std::ofstream(path_ / name, std::ios::trunc) << text;
+        return (path_ / name).string();
+    }
+    const std::filesystem::path& path() const { return path_; }
+
+private:
+    std::filesystem::path path_;
+};
+
+// Runs `smear ARGS` (ARGS already shell-quoted) and captures both streams.
+inline RunResult RunSmear(const std::string& args, const TempDir& dir) {
+    const std::filesystem::path err_file = dir.path() / "stderr.txt";
+    const std::string command =
+        std::string(SMEAR_BINARY_DIR) + "/bin/smear " + args + " 2>" + err_file.string();
+    RunResult result;
+    FILE* pipe = ::popen(command.c_str(), "r");
+    if (!pipe) return result;
+    char buffer[4096];
+    size_t n;
+    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.out.append(buffer, n);
+    const int status = ::pclose(pipe);
+    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    result.err = ReadFile(err_file);
+    return result;
+}
+
+inline std::string Quote(const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+}
+
+}  // namespace smear::test
