@@ -42,6 +42,7 @@ add_subdirectory(src/anim)
 add_subdirectory(src/scene)
 add_subdirectory(src/image)
 add_subdirectory(src/render)
+add_subdirectory(src/figure)
 add_subdirectory(src/cli)
 
 if(SMEAR_BUILD_TESTS)
