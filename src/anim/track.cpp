@@ -304,6 +304,37 @@ void Track::BuildFollowFrames() {
         r = PerpendicularUp(tangents[j + 1], r);
         follow_frames_[j + 1] = FrameRotation(tangents[j + 1], r);
     }
+    BuildBankAngles();
+}
+
+void Track::BuildBankAngles() {
+    follow_bank_.assign(follow_frames_.size(), 0.0);
+    if (settings_.bank == 0.0) return;
+    // Curvature of a C1 spline jumps at every key, and a roll that snaps as
+    // the object passes a key is both wrong to the eye and unbounded work
+    // for the motion-blur resampler. So the bank angle is tabulated at the
+    // frame samples, with the two one-sided curvatures averaged at keys,
+    // and blended linearly between samples: a continuous roll that matches
+    // bank * curvature at every sample away from the keys.
+    const double end = path_->ParameterEnd();
+    const auto signed_curvature = [&](double U, const Quat& frame) {
+        const glm::dvec3 d = path_->Derivative(U);
+        const double speed = glm::length(d);
+        if (speed == 0.0) return 0.0;
+        const glm::dvec3 up = Rotate(frame, {0, 1, 0});
+        return glm::dot(glm::cross(d, path_->SecondDerivative(U)), up) / (speed * speed * speed);
+    };
+    // Far below a sample spacing (1/64 of a segment), far above rounding of U.
+    constexpr double kOneSided = 1e-9;
+    for (size_t j = 0; j < follow_frames_.size(); ++j) {
+        const double U = static_cast<double>(j) / kFrameSamplesPerSegment;
+        const bool interior_key = j % kFrameSamplesPerSegment == 0 && U > 0.0 && U < end;
+        const double curvature =
+            interior_key ? 0.5 * (signed_curvature(U - kOneSided, follow_frames_[j]) +
+                                  signed_curvature(U + kOneSided, follow_frames_[j]))
+                         : signed_curvature(U, follow_frames_[j]);
+        follow_bank_[j] = settings_.bank * curvature;
+    }
 }
 
 Quat Track::FollowPathRotation(double U) const {
@@ -318,13 +349,12 @@ Quat Track::FollowPathRotation(double U) const {
     if (speed > 0.0) {
         const glm::dvec3 forward = d / speed;
         q = RotationBetween(Rotate(q, {0, 0, -1}), forward) * q;
-        if (settings_.bank != 0.0) {
-            // Signed curvature about the frame's up: positive turning left,
+        if (settings_.bank != 0.0 && last > 0) {
+            // Signed curvature about the frame's up is positive turning left,
             // which rolls the up vector towards the inside of the turn.
-            const glm::dvec3 dd = path_->SecondDerivative(U);
-            const glm::dvec3 up = Rotate(q, {0, 1, 0});
-            const double curvature = glm::dot(glm::cross(d, dd), up) / (speed * speed * speed);
-            q = q * QuatFromAxisAngle({0, 0, 1}, settings_.bank * curvature);
+            const double w = std::clamp(x - j, 0.0, 1.0);
+            const double bank = (1.0 - w) * follow_bank_[j] + w * follow_bank_[j + 1];
+            q = q * QuatFromAxisAngle({0, 0, 1}, bank);
         }
     }
     return q;

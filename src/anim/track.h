@@ -102,6 +102,7 @@ private:
     // Rotation-minimising frames at kFrameSamplesPerSegment equal steps of U
     // per segment (and U = end), FollowPath only.
     std::vector<Quat> follow_frames_;
+    std::vector<double> follow_bank_;  // roll about -Z at the same samples, radians
     std::vector<Quat> squad_controls_;
 
     // Precomputed per-key and per-segment data so Evaluate only searches and
@@ -136,6 +137,7 @@ private:
     Quat RotationAt(const Location& where) const;
     Quat FollowPathRotation(double U) const;
     void BuildFollowFrames();
+    void BuildBankAngles();
 };
 
 }  // namespace smear::anim

@@ -535,7 +535,9 @@ TEST(FollowPath, BanksIntoTurns) {
     const Track banked(keys, settings);
     settings.bank = 0.0;
     const Track level(keys, settings);
-    for (double t : {2.0, 4.0, 6.0}) {
+    // Mid-segment times sit on the bank table's samples (64 per segment),
+    // where the roll is exactly bank * curvature.
+    for (double t : {2.5, 4.5, 6.5}) {
         const Quat q = banked.Evaluate(t).rotation;
         const Quat flat = level.Evaluate(t).rotation;
         const glm::dvec3 position = banked.Evaluate(t).translation;
@@ -551,6 +553,25 @@ TEST(FollowPath, BanksIntoTurns) {
         EXPECT_NEAR(curvature, 0.1, 0.03);
         EXPECT_GT(glm::dot(Up(q), toward_centre), 0.1);  // the roof tilts inwards
         EXPECT_NEAR(glm::dot(Up(flat), toward_centre), 0.0, 1e-9);
+    }
+}
+
+TEST(FollowPath, BankedRollIsContinuousThroughKeys) {
+    // An S-bend: the curvature of a Catmull-Rom path jumps at each key, so a
+    // roll of bank * curvature would snap there. The tabulated roll must not.
+    const std::vector<TrackKey> keys = {Key(0, {0, 0, 0}), Key(1, {2, 0, -1}),
+                                        Key(2, {4, 0, 1}), Key(3, {6, 0, 0})};
+    TrackSettings settings;
+    settings.path = PathKind::Centripetal;
+    settings.orientation = OrientationMode::FollowPath;
+    settings.bank = 0.5;
+    const Track track(keys, settings);
+    for (double key_time : {1.0, 2.0}) {
+        const double jump = AngleBetween(track.Evaluate(key_time - 1e-7).rotation,
+                                         track.Evaluate(key_time + 1e-7).rotation);
+        // The frame turns at a rate of order 1 rad/s, so 2e-7 s moves it by
+        // well under 1e-5 rad; a snapping roll here jumps by ~0.1 rad.
+        EXPECT_LT(jump, 1e-5) << "at key time " << key_time;
     }
 }
 
