@@ -1,0 +1,151 @@
+#include "render/integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace smear::render {
+namespace {
+
+bool IsBlack(const glm::dvec3& c) { return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0; }
+double MaxComponent(const glm::dvec3& c) { return std::max({c.x, c.y, c.z}); }
+
+scene::Material DefaultMaterial() {
+    scene::Material m;
+    m.name = "default";
+    return m;
+}
+
+}  // namespace
+
+MaterialTable::MaterialTable(const scene::Scene& scene)
+    : scene_(&scene), fallback_(Bsdf::FromMaterial(DefaultMaterial())) {
+    for (const scene::Material& m : scene.materials) scene_materials_.push_back(Bsdf::FromMaterial(m));
+    for (const scene::Mesh& mesh : scene.meshes) {
+        std::vector<Bsdf> bsdfs;
+        for (const scene::Material& m : mesh.materials) bsdfs.push_back(Bsdf::FromMaterial(m));
+        mesh_materials_.push_back(std::move(bsdfs));
+    }
+}
+
+const Bsdf& MaterialTable::ForHit(int object, unsigned primitive) const {
+    const scene::Object& o = scene_->objects[object];
+    if (o.material >= 0 && o.material < static_cast<int>(scene_materials_.size()))
+        return scene_materials_[o.material];
+    const scene::Mesh& mesh = scene_->meshes[o.mesh];
+    const std::vector<Bsdf>& own = mesh_materials_[o.mesh];
+    if (primitive < mesh.triangle_materials.size()) {
+        const int m = mesh.triangle_materials[primitive];
+        if (m >= 0 && m < static_cast<int>(own.size())) return own[m];
+    }
+    return own.empty() ? fallback_ : own.front();
+}
+
+PathIntegrator::PathIntegrator(const FrameGeometry& geometry, const LightSet& lights,
+                               const MaterialTable& materials, int max_bounces)
+    : geometry_(&geometry), lights_(&lights), materials_(&materials), max_bounces_(max_bounces) {}
+
+PathSample PathIntegrator::Li(const Ray& camera_ray, double time, Sampler& sampler) const {
+    PathSample result;
+    glm::dvec3 beta(1.0);
+    Ray ray = camera_ray;
+    bool specular_bounce = false;  // the last bounce was a delta lobe: no MIS for what it hits
+    double bsdf_pdf = 0.0;         // solid-angle pdf of the last BSDF-sampled direction
+    glm::dvec3 previous_point(0.0);
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+    for (int depth = 0;; ++depth) {
+        const std::optional<SurfaceHit> hit = geometry_->Intersect(ray, kInfinity, time);
+        ++result.rays;
+        const std::optional<LightHit> sphere =
+            lights_->IntersectSpheres(ray.origin, ray.direction, hit ? hit->distance : kInfinity);
+
+        // Radiance found by this (camera or BSDF) ray at a light, MIS-weighted
+        // against the light sampling done at the previous vertex.
+        const auto add_light = [&](const glm::dvec3& radiance) {
+            if (IsBlack(radiance)) return;
+            double weight = 1.0;
+            if (depth > 0 && !specular_bounce)
+                weight = PowerHeuristic(bsdf_pdf, lights_->Pdf(previous_point, ray.direction));
+            result.radiance += beta * radiance * weight;
+        };
+
+        if (sphere) {
+            if (depth == 0) result.hit = true;
+            add_light(sphere->radiance);
+            break;
+        }
+        if (!hit) {
+            add_light(lights_->Escaped(ray.direction));
+            break;
+        }
+
+        const Bsdf& bsdf = materials_->ForHit(hit->object, hit->primitive);
+        if (depth == 0) {
+            result.hit = true;
+            result.albedo = bsdf.Albedo();
+            result.normal = hit->shading_normal;
+        }
+        // Emissive triangles are not light-sampled: full weight.
+        const glm::dvec3 emitted = bsdf.Emission();
+        if (!IsBlack(emitted)) result.radiance += beta * emitted;
+
+        // The sampler's per-bounce layout is consumed whatever happens below,
+        // so every bounce reads the same dimensions.
+        const double u_light_choice = sampler.Get1D();
+        const glm::dvec2 u_light = sampler.Get2D();
+        const double u_lobe = sampler.Get1D();
+        const glm::dvec2 u_bsdf = sampler.Get2D();
+        const double u_roulette = sampler.Get1D();
+
+        if (depth >= max_bounces_) break;
+        if (bsdf.type() == scene::Material::Type::Emissive) break;
+
+        // Diffuse and metal are two-sided and glass reads the side from wo, so
+        // the shading normal is used as it is (see bsdf.h).
+        const Frame frame = Frame::FromZ(hit->shading_normal);
+        const glm::dvec3 wo = frame.ToLocal(-ray.direction);
+        const glm::dvec3& p = hit->position;
+        const glm::dvec3& ng = hit->geometric_normal;
+
+        if (!bsdf.IsDelta() && !lights_->empty()) {
+            const std::optional<LightSample> ls = lights_->Sample(p, u_light_choice, u_light);
+            if (ls && ls->pdf > 0.0 && !IsBlack(ls->radiance)) {
+                const glm::dvec3 wi = frame.ToLocal(ls->wi);
+                const glm::dvec3 f = bsdf.Evaluate(wo, wi) * std::abs(wi.z);
+                if (!IsBlack(f)) {
+                    const Ray shadow{OffsetRayOrigin(p, ng, ls->wi), ls->wi};
+                    // Stop short of the light's surface (the offset moved the
+                    // origin by far less than this).
+                    const double t_max =
+                        std::isfinite(ls->distance) ? ls->distance * (1.0 - 1e-4) : kInfinity;
+                    ++result.rays;
+                    if (!geometry_->Occluded(shadow, t_max, time)) {
+                        const double weight =
+                            ls->is_delta ? 1.0 : PowerHeuristic(ls->pdf, bsdf.Pdf(wo, wi));
+                        result.radiance += beta * f * ls->radiance * (weight / ls->pdf);
+                    }
+                }
+            }
+        }
+
+        const std::optional<BsdfSample> bs = bsdf.Sample(wo, u_lobe, u_bsdf);
+        if (!bs || !(bs->pdf > 0.0) || IsBlack(bs->f)) break;
+        beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
+        if (!std::isfinite(beta.x + beta.y + beta.z)) break;
+        specular_bounce = bs->is_delta;
+        bsdf_pdf = bs->pdf;
+        previous_point = p;
+        const glm::dvec3 wi_world = frame.FromLocal(bs->wi);
+        ray = Ray{OffsetRayOrigin(p, ng, wi_world), wi_world};
+
+        if (depth + 1 >= kRussianRouletteDepth) {
+            const double survive = std::min(1.0, MaxComponent(beta));
+            if (!(u_roulette < survive)) break;
+            beta /= survive;
+        }
+    }
+    return result;
+}
+
+}  // namespace smear::render

@@ -1,0 +1,65 @@
+#pragma once
+// Unidirectional path tracing with next-event estimation and multiple
+// importance sampling (power heuristic) between light sampling and BSDF
+// sampling. Every ray of a path carries the camera sample's time.
+//
+// Emissive mesh materials are found only by BSDF-sampled rays (they are not
+// in the LightSet, so no NEE and no MIS weight for them: full weight).
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/glm.hpp>
+
+#include "render/bsdf.h"
+#include "render/camera.h"
+#include "render/embree_scene.h"
+#include "render/lights.h"
+#include "render/sampling.h"
+#include "scene/scene.h"
+
+namespace smear::render {
+
+// The BSDF of every (object, triangle): the object's material when it names
+// one, else the mesh's own .mtl material of that triangle.
+class MaterialTable {
+public:
+    explicit MaterialTable(const scene::Scene& scene);
+    const Bsdf& ForHit(int object, unsigned primitive) const;
+
+private:
+    const scene::Scene* scene_;
+    std::vector<Bsdf> scene_materials_;
+    std::vector<std::vector<Bsdf>> mesh_materials_;
+    Bsdf fallback_;
+};
+
+struct PathSample {
+    glm::dvec3 radiance{0.0};
+    bool hit = false;            // the camera ray hit geometry or a sphere light
+    glm::dvec3 albedo{0.0};      // at the first hit (0 on a miss)
+    glm::dvec3 normal{0.0};      // world shading normal at the first hit
+    std::uint64_t rays = 0;      // rays traced, for the statistics
+};
+
+class PathIntegrator {
+public:
+    PathIntegrator(const FrameGeometry& geometry, const LightSet& lights,
+                   const MaterialTable& materials, int max_bounces);
+
+    // `time` is the fraction of the shutter interval (Embree's ray.time).
+    // Consumes the sampler's dimensions from 3 on, 7 per bounce, in the order
+    // sampling.h fixes.
+    PathSample Li(const Ray& camera_ray, double time, Sampler& sampler) const;
+
+    // Bounces after which Russian roulette may end a path.
+    static constexpr int kRussianRouletteDepth = 3;
+
+private:
+    const FrameGeometry* geometry_;
+    const LightSet* lights_;
+    const MaterialTable* materials_;
+    int max_bounces_;
+};
+
+}  // namespace smear::render
