@@ -634,6 +634,18 @@ anim::Track ReadTrack(TableReader& r, const KeyContext& kc, const TrackRead& tra
                                         : std::span<const std::string_view>(kObjectKeyKeys));
             KeyDraft draft;
             draft.loc = kr.TableLoc();
+            if (i > 0) {
+                // A key that leaves a channel out keeps the previous key's value,
+                // as keying only the rotation in an animation package does; the
+                // defaults (origin, identity, 1) would make the object jump.
+                const anim::TrackKey& previous = drafts[i - 1].key;
+                draft.key.position = previous.position;
+                draft.key.rotation = previous.rotation;
+                draft.key.scale = previous.scale;
+                draft.key.euler_radians = previous.euler_radians;
+                draft.key.euler_order = previous.euler_order;
+                draft.euler_convention = drafts[i - 1].euler_convention;
+            }
             if (kr.Has("time") && kr.Has("frame"))
                 kr.Error("frame", "give either \"time\" or \"frame\", not both");
             if (auto t = kr.Number("time")) {

@@ -266,6 +266,41 @@ TEST(LoadScene, EveryRotationFormGivesTheSameRotation) {
     }
 }
 
+TEST(LoadScene, KeysThatLeaveAChannelOutKeepThePreviousKeys) {
+    const char* text = R"([camera]
+[[object]]
+name = "o"
+  [[object.key]]
+  time = 0
+  position = [2, 0, 0]
+  rotation = { axis = [0, 1, 0], angle_deg = 90 }
+  scale = 3
+  [[object.key]]
+  time = 1
+  rotation = { axis = [0, 1, 0], angle_deg = 180 }
+  [[object.key]]
+  time = 2
+  position = [4, 0, 0]
+)";
+    const Scene scene = LoadSceneFromString(text, "carry.toml");
+    const auto& keys = scene.objects.at(0).track.keys();
+    ASSERT_EQ(keys.size(), 3u);
+    const double h = std::sqrt(0.5);  // cos and sin of 45 degrees: half of the 90-degree turn
+    struct Want {
+        glm::dvec3 position;
+        std::array<double, 4> rotation;
+        double scale;
+    };
+    const Want want[] = {{{2, 0, 0}, {h, 0, h, 0}, 3},
+                         {{2, 0, 0}, {0, 0, 1, 0}, 3},   // position and scale carried
+                         {{4, 0, 0}, {0, 0, 1, 0}, 3}};  // rotation and scale carried
+    for (size_t i = 0; i < keys.size(); ++i) {
+        EXPECT_EQ(keys[i].position, want[i].position) << "key " << i + 1;
+        ExpectSameRotation(keys[i].rotation, want[i].rotation, "key " + std::to_string(i + 1));
+        EXPECT_EQ(keys[i].scale, glm::dvec3(want[i].scale)) << "key " << i + 1;
+    }
+}
+
 TEST(LoadScene, LookAtBuildsACameraLookingDownMinusZ) {
     // Property: for random eyes and targets, the camera's -Z points at the
     // target and its +X is horizontal (perpendicular to up).
