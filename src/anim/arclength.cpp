@@ -83,6 +83,10 @@ double ArcLength::AdaptiveLength(int segment, double u0, double u1, double whole
     const double left = FixedRule(speed, u0, middle);
     const double right = FixedRule(speed, middle, u1);
     const double halves = left + right;
+    // An overflowed integrand (|P'|² beyond double range) never meets a
+    // tolerance: halving it would recurse 2^kMaxDepth times. The caller
+    // (Track) rejects the non-finite length.
+    if (!std::isfinite(halves)) return halves;
     const double floor = 16.0 * kEpsilon * std::abs(halves);
     if (depth >= kMaxDepth || std::abs(halves - whole) <= std::max(tolerance, floor)) return halves;
     return AdaptiveLength(segment, u0, middle, left, 0.5 * tolerance, depth + 1) +
@@ -167,6 +171,12 @@ ArcLength::ArcLength(const PathCurve& curve, double relative_tolerance)
         }
     }
     absolute_tolerance_per_u_ = relative_tolerance * estimate / std::max(segments, 1);
+    // Where |P'| overflows somewhere the estimate is Inf or NaN and so would
+    // be every budget: no halving could ever meet it (2^kMaxDepth calls per
+    // cell). Nothing is measurable then; take the first estimates and let
+    // the non-finite total tell the caller (Track rejects it).
+    if (!std::isfinite(absolute_tolerance_per_u_))
+        absolute_tolerance_per_u_ = std::numeric_limits<double>::infinity();
 
     cumulative_.assign(segments + 1, 0.0);
     cell_start_length_.assign(static_cast<std::size_t>(segments) * (kCells + 1), 0.0);

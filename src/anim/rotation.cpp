@@ -182,7 +182,9 @@ Quat NormalizeOrThrow(const Quat& q, int key_index) {
                             " has zero length; expected a non-zero quaternion",
                         key_index);
     }
-    const Quat scaled = Scale(q, 1.0 / largest);
+    // Divide rather than multiply by 1 / largest: that reciprocal overflows
+    // to Inf for a denormal largest component (and 0 * Inf is NaN).
+    const Quat scaled(q.w / largest, q.x / largest, q.y / largest, q.z / largest);
     return Scale(scaled, 1.0 / Norm4(scaled));
 }
 

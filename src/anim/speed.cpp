@@ -118,8 +118,19 @@ void ValidateSpeedProfile(const SpeedProfile& profile) {
                                     index);
                 if (point.y < 0.0)
                     throw AnimError(where + "speed " + Number(point.y) + " must be >= 0", index);
+                // IntegrateTable divides by the width for the slope.
+                if (k > 0 &&
+                    !std::isfinite((point.y - table[k - 1].y) / (point.x - table[k - 1].x)))
+                    throw AnimError(where + "tau " + Number(point.x) +
+                                        " is too close to the previous point's " +
+                                        Number(table[k - 1].x) + " for its change of speed",
+                                    index);
                 if (k > 0) total += 0.5 * (point.y + table[k - 1].y) * (point.x - table[k - 1].x);
             }
+            if (!std::isfinite(total))
+                throw AnimError(
+                    "speed table: the speeds are too large to integrate in double "
+                    "precision (only their ratios matter; scale them down)");
             if (!(total > 0.0))
                 throw AnimError("speed table: every speed is zero, so the object would never move");
             return;

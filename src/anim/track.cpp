@@ -26,6 +26,17 @@ bool IsFinite(const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// Positions, scales and tangents enter cubic coefficients (a few times the
+// values) that are squared for lengths: up to this magnitude that stays far
+// inside double range (1.8e308), and it is far beyond any scene (the
+// observable universe is ~1e27 m).
+constexpr double kLargestValue = 1e100;
+
+bool InRange(const glm::dvec3& v) {
+    return std::abs(v.x) <= kLargestValue && std::abs(v.y) <= kLargestValue &&
+           std::abs(v.z) <= kLargestValue;
+}
+
 [[noreturn]] void KeyError(int index, const std::string& what) {
     throw AnimError("key " + std::to_string(index) + ": " + what, index);
 }
@@ -36,15 +47,25 @@ void ValidateKeys(std::vector<TrackKey>& keys, const TrackSettings& settings) {
         const int i = static_cast<int>(k);
         TrackKey& key = keys[k];
         if (!std::isfinite(key.time)) KeyError(i, "time " + Number(key.time) + " is not finite");
+        if (std::abs(key.time) > kLargestValue)
+            KeyError(i, "time " + Number(key.time) + " is beyond +-" + Number(kLargestValue));
         if (k > 0 && !(key.time > keys[k - 1].time)) {
             KeyError(i, "time " + Number(key.time) + " is not after key " + std::to_string(i - 1) +
                             "'s time " + Number(keys[k - 1].time));
         }
+        if (k > 0 && !std::isfinite(1.0 / (key.time - keys[k - 1].time))) {
+            KeyError(i, "time " + Number(key.time) + " is too close to key " +
+                            std::to_string(i - 1) + "'s time " + Number(keys[k - 1].time) +
+                            " to interpolate between them");
+        }
+        const std::string beyond = " is beyond +-" + Number(kLargestValue);
         if (!IsFinite(key.position)) {
             KeyError(i, "position " + Vector(key.position) + " is not finite");
         }
+        if (!InRange(key.position)) KeyError(i, "position " + Vector(key.position) + beyond);
         key.rotation = NormalizeOrThrow(key.rotation, i);
         if (!IsFinite(key.scale)) KeyError(i, "scale " + Vector(key.scale) + " is not finite");
+        if (!InRange(key.scale)) KeyError(i, "scale " + Vector(key.scale) + beyond);
         const std::pair<const char*, double> tcb[] = {
             {"tension", key.tension}, {"continuity", key.continuity}, {"bias", key.bias}};
         for (const auto& [name, value] : tcb) {
@@ -55,8 +76,14 @@ void ValidateKeys(std::vector<TrackKey>& keys, const TrackSettings& settings) {
         if (key.tangent_in && !IsFinite(*key.tangent_in)) {
             KeyError(i, "tangent_in " + Vector(*key.tangent_in) + " is not finite");
         }
+        if (key.tangent_in && !InRange(*key.tangent_in)) {
+            KeyError(i, "tangent_in " + Vector(*key.tangent_in) + beyond);
+        }
         if (key.tangent_out && !IsFinite(*key.tangent_out)) {
             KeyError(i, "tangent_out " + Vector(*key.tangent_out) + " is not finite");
+        }
+        if (key.tangent_out && !InRange(*key.tangent_out)) {
+            KeyError(i, "tangent_out " + Vector(*key.tangent_out) + beyond);
         }
         if (key.euler_radians && !IsFinite(*key.euler_radians)) {
             KeyError(i, "Euler angles " + Vector(*key.euler_radians) + " are not finite");
@@ -203,7 +230,13 @@ Track::Track(std::vector<TrackKey> keys, TrackSettings settings)
         }
         path_ = std::make_shared<const PathCurve>(std::move(path_keys), settings_.path);
         arc_length_ = std::make_shared<const ArcLength>(*path_);
-        for (int i = 0; i < count; ++i) key_lengths_.push_back(arc_length_->LengthAt(i));
+        for (int i = 0; i < count; ++i) {
+            key_lengths_.push_back(arc_length_->LengthAt(i));
+            if (!std::isfinite(key_lengths_.back()))
+                KeyError(i,
+                         "the path up to this key is too long to measure in double precision "
+                         "(its positions or tangents are too far apart)");
+        }
         for (int i = 0; i + 1 < count; ++i) {
             const double span = key_lengths_[i + 1] - key_lengths_[i];
             inverse_key_spans_.push_back(span > 0.0 ? 1.0 / span : 0.0);
@@ -449,6 +482,11 @@ Transform Track::Evaluate(double time) const {
                   : scale_channel_.Evaluate(distance_for_scale ? where.distance : t);
     if (settings_.extrapolation == Extrapolation::Linear && time != t) {
         x.translation += (time < t ? start_velocity_ : end_velocity_) * (time - t);
+        // Far enough from the keys, velocity * elapsed time leaves double range.
+        if (!IsFinite(x.translation)) {
+            throw AnimError("linear extrapolation to time " + Number(time) +
+                            " moves the track beyond double range");
+        }
     }
     return x;
 }
