@@ -12,6 +12,7 @@ option(SMEAR_BUILD_BENCHMARKS "Build the Google Benchmark programs in bench/" ON
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(SmearWarnings)
 include(SmearTesting)
+include(SmearFuzzing)
 
 # Every dependency is a Debian 12 package found as an imported target.
 find_package(glm REQUIRED)
@@ -50,4 +51,7 @@ if(SMEAR_BUILD_TESTS)
 endif()
 if(SMEAR_BUILD_BENCHMARKS)
   add_subdirectory(bench)
+endif()
+if(SMEAR_BUILD_FUZZERS)
+  add_subdirectory(fuzz)
 endif()

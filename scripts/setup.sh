@@ -8,6 +8,8 @@ set -euo pipefail
 packages=(
   # toolchain
   build-essential cmake ninja-build pkg-config git clang-format
+  # the libFuzzer targets (scripts/fuzz.sh); the runtime is only recommended by clang
+  clang libclang-rt-14-dev
   # libraries (see DEVELOPERS.md for why each)
   libembree-dev libopenimageio-dev openimageio-tools libopenexr-dev
   libglm-dev libtinyobjloader-dev libtbb-dev libtomlplusplus-dev
