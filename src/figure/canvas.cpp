@@ -8,8 +8,11 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
+
+#include "util/atomic_file.h"
 
 namespace smear::figure {
 namespace {
@@ -133,6 +136,73 @@ void PaintMark(cairo_t* cr, const PageMark& mark) {
     }
 }
 
+void PaintImage(cairo_t* cr, const PageImage& image) {
+    Surface pixels(cairo_image_surface_create(CAIRO_FORMAT_RGB24, image.width, image.height));
+    if (cairo_surface_status(pixels.get()) != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error(fmt::format("cannot make a {}x{} image for figure image \"{}\"",
+                                             image.width, image.height, image.id));
+    cairo_surface_flush(pixels.get());
+    unsigned char* data = cairo_image_surface_get_data(pixels.get());
+    const int stride = cairo_image_surface_get_stride(pixels.get());
+    const std::vector<uint8_t>& rgb = *image.rgb;
+    for (int y = 0; y < image.height; ++y) {
+        auto* row = reinterpret_cast<uint32_t*>(data + static_cast<ptrdiff_t>(y) * stride);
+        for (int x = 0; x < image.width; ++x) {
+            const size_t i = 3 * (static_cast<size_t>(y) * image.width + x);
+            // CAIRO_FORMAT_RGB24: one native-endian 32-bit word, 0x00RRGGBB.
+            row[x] = (uint32_t{rgb[i]} << 16) | (uint32_t{rgb[i + 1]} << 8) | uint32_t{rgb[i + 2]};
+        }
+    }
+    cairo_surface_mark_dirty(pixels.get());
+    cairo_save(cr);
+    cairo_rectangle(cr, image.rect.x0, image.rect.y0, image.rect.width(), image.rect.height());
+    cairo_clip(cr);
+    cairo_translate(cr, image.rect.x0, image.rect.y0);
+    cairo_scale(cr, image.rect.width() / image.width, image.rect.height() / image.height);
+    cairo_set_source_surface(cr, pixels.get(), 0.0, 0.0);
+    // Bilinear when a slide enlarges a small render; edge pixels are not
+    // blended with transparency outside the image.
+    cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_GOOD);
+    cairo_pattern_set_extend(cairo_get_source(cr), CAIRO_EXTEND_PAD);
+    cairo_paint(cr);
+    cairo_restore(cr);
+}
+
+// The shaft stops where the head starts, so the tip stays sharp at any width.
+void ArrowOutline(cairo_t* cr, const PageArrow& arrow, double grow) {
+    const glm::dvec2 d = arrow.to - arrow.from;
+    const double length = glm::length(d);
+    if (!(length > 0.0)) return;
+    const glm::dvec2 u = d / length;
+    const glm::dvec2 n(-u.y, u.x);
+    const double head = arrow.head;
+    const double half_head = 0.45 * head + 0.5 * grow;
+    const glm::dvec2 base = arrow.to - head * u;
+    cairo_set_line_width(cr, arrow.width + grow);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    cairo_set_dash(cr, nullptr, 0, 0.0);
+    cairo_new_path(cr);
+    cairo_move_to(cr, arrow.from.x - 0.5 * grow * u.x, arrow.from.y - 0.5 * grow * u.y);
+    cairo_line_to(cr, base.x + 0.1 * head * u.x, base.y + 0.1 * head * u.y);
+    cairo_stroke(cr);
+    const glm::dvec2 tip = arrow.to + 0.5 * grow * u;
+    const glm::dvec2 back = base - 0.3 * grow * u;
+    cairo_move_to(cr, tip.x, tip.y);
+    cairo_line_to(cr, back.x + half_head * n.x, back.y + half_head * n.y);
+    cairo_line_to(cr, back.x - half_head * n.x, back.y - half_head * n.y);
+    cairo_close_path(cr);
+    cairo_fill(cr);
+}
+
+void PaintArrow(cairo_t* cr, const PageArrow& arrow) {
+    if (arrow.outline) {
+        SetColor(cr, *arrow.outline);
+        ArrowOutline(cr, arrow, arrow.outline_width);
+    }
+    SetColor(cr, arrow.color);
+    ArrowOutline(cr, arrow, 0.0);
+}
+
 void PaintText(cairo_t* cr, const PageText& text) {
     const TextExtents e = Measure(cr, text.text, text.size, text.bold);
     PageText local = text;
@@ -152,7 +222,9 @@ void PaintText(cairo_t* cr, const PageText& text) {
 void Paint(cairo_t* cr, const Drawing& drawing) {
     cairo_set_source_rgb(cr, 1.0, 1.0, 1.0);
     cairo_paint(cr);
+    for (const PageImage& image : drawing.images) PaintImage(cr, image);
     for (const PagePath& path : drawing.paths) PaintPath(cr, path);
+    for (const PageArrow& arrow : drawing.arrows) PaintArrow(cr, arrow);
     for (const PageMark& mark : drawing.marks) PaintMark(cr, mark);
     for (const PageText& text : drawing.texts) PaintText(cr, text);
 }
@@ -197,19 +269,23 @@ MeasureText CairoTextMeasure() {
 
 void WriteDrawing(const Drawing& drawing, const std::string& path, const CanvasOptions& options) {
     const OutputFormat format = OutputFormatForPath(path);
+    if (format == OutputFormat::Png && (!(options.png_dpi > 0.0) || options.png_dpi > 2400.0))
+        throw std::invalid_argument(
+            fmt::format("PNG dpi {} out of range (expected 1 to 2400)", options.png_dpi));
+    // cairo writes as it goes: into a temporary beside the output, renamed
+    // over it only once complete, so a failure never leaves half a figure.
+    AtomicFile file(path);
+    const std::string& temp = file.temp_path();
     Surface surface;
     double scale = 1.0;
     switch (format) {
         case OutputFormat::Svg:
-            surface.reset(cairo_svg_surface_create(path.c_str(), drawing.width, drawing.height));
+            surface.reset(cairo_svg_surface_create(temp.c_str(), drawing.width, drawing.height));
             break;
         case OutputFormat::Pdf:
-            surface.reset(cairo_pdf_surface_create(path.c_str(), drawing.width, drawing.height));
+            surface.reset(cairo_pdf_surface_create(temp.c_str(), drawing.width, drawing.height));
             break;
         case OutputFormat::Png: {
-            if (!(options.png_dpi > 0.0) || options.png_dpi > 2400.0)
-                throw std::invalid_argument(
-                    fmt::format("PNG dpi {} out of range (expected 1 to 2400)", options.png_dpi));
             scale = options.png_dpi / 72.0;
             surface.reset(cairo_image_surface_create(
                 CAIRO_FORMAT_ARGB32, static_cast<int>(std::ceil(drawing.width * scale)),
@@ -225,9 +301,11 @@ void WriteDrawing(const Drawing& drawing, const std::string& path, const CanvasO
         CheckStatus(cairo_status(cr.get()), path);
     }
     if (format == OutputFormat::Png)
-        CheckStatus(cairo_surface_write_to_png(surface.get(), path.c_str()), path);
+        CheckStatus(cairo_surface_write_to_png(surface.get(), temp.c_str()), path);
     cairo_surface_finish(surface.get());
     CheckStatus(cairo_surface_status(surface.get()), path);
+    surface.reset();  // closes the file
+    file.Commit();
 }
 
 Drawing WriteFigure(const Figure& figure, const std::string& path, const CanvasOptions& options) {

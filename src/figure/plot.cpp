@@ -93,6 +93,14 @@ glm::dvec2 DataRange(const Panel& panel, int axis, const Axis& settings) {
     for (const MarkSeries& marks : panel.marks)
         for (glm::dvec2 p : marks.points) add(p);
     for (const TextLabel& label : panel.labels) add(label.at);
+    for (const RasterImage& image : panel.images) {
+        add(image.lower);
+        add(image.upper);
+    }
+    for (const Arrow& arrow : panel.arrows) {
+        add(arrow.from);
+        add(arrow.to);
+    }
     if (settings.range) {
         lo = std::min(lo, (*settings.range)[0]);
         hi = std::max(hi, (*settings.range)[1]);
@@ -356,6 +364,22 @@ void LayoutPanel(const Panel& panel, const Rect& cell, const MeasureText& measur
         }
     }
 
+    for (const RasterImage& image : panel.images) {
+        if (image.width <= 0 || image.height <= 0 || image.rgb == nullptr ||
+            image.rgb->size() != 3 * static_cast<size_t>(image.width) * image.height)
+            throw std::invalid_argument(fmt::format(
+                "figure panel \"{}\": image \"{}\" has no pixels or the wrong number of bytes",
+                panel.title, image.id));
+        const glm::dvec2 a = mapping.Map(image.lower);
+        const glm::dvec2 b = mapping.Map(image.upper);
+        drawing->images.push_back(
+            {{std::min(a.x, b.x), std::min(a.y, b.y), std::max(a.x, b.x), std::max(a.y, b.y)},
+             image.width,
+             image.height,
+             image.rgb,
+             image.id});
+    }
+
     const std::optional<Rect> clip =
         panel.frame ? std::optional<Rect>(plot) : std::optional<Rect>();
     for (const Polyline& line : panel.lines) {
@@ -367,6 +391,18 @@ void LayoutPanel(const Panel& panel, const Rect& cell, const MeasureText& measur
         path.dash = line.dash;
         path.clip = clip;
         drawing->paths.push_back(std::move(path));
+    }
+    for (const Arrow& arrow : panel.arrows) {
+        PageArrow a;
+        a.from = mapping.Map(arrow.from);
+        a.to = mapping.Map(arrow.to);
+        a.color = arrow.color;
+        a.width = arrow.width;
+        // A head longer than half the arrow would hide which way it points.
+        a.head = std::min(arrow.head, 0.5 * glm::length(a.to - a.from));
+        a.outline = arrow.outline;
+        a.outline_width = arrow.outline_width;
+        drawing->arrows.push_back(a);
     }
     for (const MarkSeries& marks : panel.marks)
         for (glm::dvec2 p : marks.points)

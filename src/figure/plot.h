@@ -5,8 +5,10 @@
 // which the cairo canvas (canvas.h) only has to paint. Tests check figures and
 // drawings exactly, without parsing SVG.
 
+#include <cstdint>
 #include <functional>
 #include <glm/glm.hpp>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -66,6 +68,28 @@ struct TextLabel {
     Color color = palette::kBlack;
 };
 
+// An arrow between two data points. Its head is sized in points, so it reads
+// the same at any data scale; arrows shorter than their head get a smaller one.
+struct Arrow {
+    glm::dvec2 from{0.0}, to{0.0};  // data coordinates
+    Color color = palette::kBlack;
+    double width = 1.2;  // points
+    double head = 5.0;   // head length in points
+    // Painted first, `outline_width` points wider, so the arrow stands out on an image.
+    std::optional<Color> outline;
+    double outline_width = 1.6;
+};
+
+// An 8-bit sRGB image (3 bytes a pixel, rows top to bottom) stretched over a
+// data rectangle. Shared, because rendered frames are large and figures are
+// copied by value.
+struct RasterImage {
+    int width = 0, height = 0;
+    std::shared_ptr<const std::vector<uint8_t>> rgb;
+    glm::dvec2 lower{0.0}, upper{0.0};  // data corners: lower left, upper right
+    std::string id;                     // names the PageImage, for tests
+};
+
 struct Axis {
     std::string label;
     // At least this range is shown; without it the data's range plus 5%.
@@ -81,6 +105,8 @@ struct Panel {
     std::vector<Polyline> lines;
     std::vector<MarkSeries> marks;
     std::vector<TextLabel> labels;
+    std::vector<RasterImage> images;  // under everything else
+    std::vector<Arrow> arrows;        // over the lines, under the marks
 };
 
 struct Figure {
@@ -121,6 +147,22 @@ struct PageMark {
     std::string id;  // the MarkSeries id, or "legend" for a legend's sample
 };
 
+struct PageArrow {
+    glm::dvec2 from{0.0}, to{0.0};
+    Color color = palette::kBlack;
+    double width = 1.2;
+    double head = 5.0;  // as drawn: at most the arrow's length
+    std::optional<Color> outline;
+    double outline_width = 1.6;
+};
+
+struct PageImage {
+    Rect rect;  // where the image lands on the page
+    int width = 0, height = 0;
+    std::shared_ptr<const std::vector<uint8_t>> rgb;
+    std::string id;
+};
+
 struct PageText {
     glm::dvec2 at{0.0};
     std::string text;
@@ -134,8 +176,10 @@ struct PageText {
 
 struct Drawing {
     double width = 0.0, height = 0.0;
-    // Painted in this order: paths, marks, texts.
+    // Painted in this order: images, paths, arrows, marks, texts.
+    std::vector<PageImage> images;
     std::vector<PagePath> paths;
+    std::vector<PageArrow> arrows;
     std::vector<PageMark> marks;
     std::vector<PageText> texts;
     std::vector<Rect> plot_areas;  // one per panel, for tests

@@ -218,8 +218,27 @@ TEST(Canvas, WritesOneSvgPathPerFilledMarkAndEveryFormat) {
     };
     EXPECT_EQ(be32(16), static_cast<unsigned>(f.width));
     EXPECT_EQ(be32(20), static_cast<unsigned>(f.height));
-    EXPECT_THROW(WriteFigure(f, (dir / "missing" / "f.svg").string()), std::runtime_error);
+    // A folder that cannot exist (a file is in the way): an error naming it,
+    // and the figure already written stays whole.
+    EXPECT_THROW(WriteFigure(f, (dir / "f.png" / "f.svg").string()), std::runtime_error);
+    EXPECT_EQ(ReadFile(dir / "f.png"), png);
+    // Written through a temporary renamed into place: nothing else is left.
+    size_t files = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir))
+        files += entry.is_regular_file();
+    EXPECT_EQ(files, 3u);
     std::filesystem::remove_all(dir);
+}
+
+TEST(CairoText, IsSetInDejaVuSansFromFontsDejavuCore) {
+    // fontconfig falls back to any installed family for a name it lacks; the
+    // advance widths tell which font cairo got. At 2048 pt, DejaVu Sans's own
+    // units per em, they are the font's integer advances: 'M' 1767 and 'u'
+    // 1298 in Book, 'M' 2038 in Bold (hinting off at that size).
+    const MeasureText measure = CairoTextMeasure();
+    EXPECT_NEAR(measure("M", 2048.0, false).width, 1767.0, 0.5);
+    EXPECT_NEAR(measure("u", 2048.0, false).width, 1298.0, 0.5);
+    EXPECT_NEAR(measure("M", 2048.0, true).width, 2038.0, 0.5);
 }
 
 }  // namespace
