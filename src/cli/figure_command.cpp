@@ -1,6 +1,7 @@
 // `smear figure KIND SCENE --object NAME`: teaching figures (arc length,
-// speed, slerp, Euler angles, channels) drawn from a scene's keys as SVG, PDF
-// or PNG. The kinds are a table in figure/figures.h; this file only parses.
+// speed, slerp, Euler angles, channels drawn from a scene's keys; strobe and
+// motion rendered) as SVG, PDF or PNG. The kinds are a table in
+// figure/figures.h; this file only parses.
 
 #include <fmt/format.h>
 
@@ -31,6 +32,12 @@ struct FigureCommandOptions {
     int marks = 10;
     std::optional<double> from, to;
     double dpi = 144.0;
+    std::optional<int> frame, render_width, spp, grid;
+    std::optional<double> arrow_scale;
+    int instants = 5;
+    int threads = 0;
+    std::string span;
+    std::string composite = "fade";
 };
 
 // "WxH" in points.
@@ -77,14 +84,23 @@ void RunFigure(const FigureCommandOptions& o) {
     if (!o.plane.empty()) options.plane = figure::ParsePlane(o.plane);
     if (!o.axis.empty()) options.axis = figure::ParseAxis(o.axis);
     if (!o.size.empty()) ParseSize(o.size, &options);
+    options.frame = o.frame;
+    options.render_width = o.render_width;
+    options.spp = o.spp;
+    options.threads = o.threads;
+    options.instants = o.instants;
+    if (!o.span.empty()) options.span = figure::ParseSpan(o.span);
+    options.composite = figure::ParseComposite(o.composite);
+    options.grid = o.grid;
+    options.arrow_scale = o.arrow_scale;
     const std::string out = o.out.empty() ? o.kind + ".svg" : o.out;
     figure::OutputFormatForPath(out);  // a bad extension fails before any work
 
     const bool needs_object = kind->needs_object(options);
     std::optional<scene::Scene> scene;
     if (!o.scene.empty()) {
-        // Figures need only the animation, so meshes are not read.
-        scene = scene::LoadScene(o.scene, scene::LoadOptions{.load_meshes = false});
+        // Only the rendered kinds read the meshes; the others need the animation alone.
+        scene = scene::LoadScene(o.scene, scene::LoadOptions{.load_meshes = kind->needs_meshes});
         for (const Diagnostic& w : scene->warnings)
             std::fprintf(stderr, "%s\n", w.ToString().c_str());
     } else if (needs_object) {
@@ -127,7 +143,7 @@ void AddFigureCommand(CLI::App& app) {
     for (const figure::FigureKind& k : figure::FigureKinds())
         kinds += fmt::format("\n  {:<10} {}", k.name, k.summary);
     CLI::App* cmd = app.add_subcommand("figure",
-                                       "Draw a teaching figure from a scene's keys: vector SVG or "
+                                       "Draw a teaching figure from a scene: vector SVG or "
                                        "PDF, or PNG, chosen by the --out "
                                        "extension. Kinds:" +
                                            kinds + "\nSee docs/figures.md.");
@@ -154,6 +170,34 @@ void AddFigureCommand(CLI::App& app) {
     cmd->add_option("--dpi", o->dpi, "PNG resolution in pixels per inch")
         ->check(CLI::Range(10.0, 2400.0))
         ->capture_default_str();
+    cmd->add_option("--frame", o->frame,
+                    "strobe, motion: the frame to render (default: the scene's first)");
+    cmd->add_option("--render-width", o->render_width,
+                    "strobe, motion: render width in pixels, height by the scene's aspect "
+                    "(default 320, or the scene's width if smaller)")
+        ->check(CLI::Range(8, 8192));
+    cmd->add_option("--spp", o->spp,
+                    "strobe, motion: samples per pixel (default 8; strobe: of each instant, and "
+                    "K times that for the blurred frame)")
+        ->check(CLI::Range(1, 65536));
+    cmd->add_option("--threads", o->threads, "strobe, motion: render threads (0 = every core)")
+        ->check(CLI::NonNegativeNumber)
+        ->capture_default_str();
+    cmd->add_option("--instants", o->instants, "strobe: how many sharp instants K")
+        ->check(CLI::Range(2, 32))
+        ->capture_default_str();
+    cmd->add_option("--span", o->span,
+                    "strobe: the exposure START:END in seconds for both panels (default: the "
+                    "frame's shutter)");
+    cmd->add_option("--composite", o->composite,
+                    "strobe: fade (each instant over the last, older ones fainter) or average (the "
+                    "mean of the instants)")
+        ->capture_default_str();
+    cmd->add_option("--grid", o->grid,
+                    "motion: pixels between arrows (default: render width / 32)");
+    cmd->add_option("--arrow-scale", o->arrow_scale,
+                    "motion: drawn arrow length per pixel of motion (default: a 1-2-5 number that "
+                    "keeps arrows within the grid)");
     cmd->callback([o]() { RunFigure(*o); });
 }
 

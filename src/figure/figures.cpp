@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <stdexcept>
 #include <vector>
@@ -11,8 +12,10 @@
 #include "figure/arclength_figure.h"
 #include "figure/channels_figure.h"
 #include "figure/euler_figure.h"
+#include "figure/motion_figure.h"
 #include "figure/slerp_figure.h"
 #include "figure/speed_figure.h"
+#include "figure/strobe_figure.h"
 
 namespace smear::figure {
 namespace {
@@ -153,17 +156,85 @@ Figure BuildEuler(const FigureRequest& request) {
     return figure;
 }
 
+bool NeverNeedsObject(const FigureOptions&) {
+    return false;
+}
+
+FrameRequest RenderRequest(const FigureRequest& request) {
+    const FigureOptions& o = request.options;
+    FrameRequest r;
+    r.frame = o.frame.value_or(request.scene->render.first_frame);
+    r.width = o.render_width;
+    r.spp = o.spp.value_or(r.spp);
+    r.threads = o.threads;
+    return r;
+}
+
+std::string SceneFileName(const scene::Scene& scene) {
+    return std::filesystem::path(scene.path).filename().string();
+}
+
+std::string OnObject(const FigureRequest& request) {
+    return request.object >= 0
+               ? fmt::format(" on \"{}\"", request.scene->objects[request.object].name)
+               : std::string();
+}
+
+Figure BuildStrobe(const FigureRequest& request) {
+    if (request.scene == nullptr) throw std::invalid_argument("the strobe figure needs a SCENE");
+    const FigureOptions& o = request.options;
+    StrobeSettings settings;
+    settings.render = RenderRequest(request);
+    settings.instants = o.instants;
+    settings.span = o.span;
+    settings.composite = o.composite;
+    if (request.object >= 0) settings.object = request.object;
+    const StrobeGeometry g = ComputeStrobe(*request.scene, settings);
+    const std::string when =
+        o.span ? fmt::format("t = {:.4g} to {:.4g} s", g.interval.open, g.interval.close)
+               : fmt::format("frame {}", g.frame);
+    const std::string what =
+        request.object >= 0
+            ? fmt::format("\"{}\" in {}", request.scene->objects[request.object].name,
+                          SceneFileName(*request.scene))
+            : SceneFileName(*request.scene);
+    Figure figure = StrobeFigure(g, o.composite,
+                                 fmt::format("What motion blur integrates: {}, {}", what, when));
+    ApplySize(o, &figure);
+    return figure;
+}
+
+Figure BuildMotion(const FigureRequest& request) {
+    if (request.scene == nullptr) throw std::invalid_argument("the motion figure needs a SCENE");
+    const FigureOptions& o = request.options;
+    MotionSettings settings;
+    settings.render = RenderRequest(request);
+    settings.grid = o.grid;
+    settings.arrow_scale = o.arrow_scale;
+    if (request.object >= 0) settings.object = request.object;
+    const MotionGeometry g = ComputeMotion(*request.scene, settings);
+    Figure figure =
+        MotionFigure(g, fmt::format("Motion vectors{} in frame {} of {}", OnObject(request),
+                                    g.frame, SceneFileName(*request.scene)));
+    ApplySize(o, &figure);
+    return figure;
+}
+
 const FigureKind kKinds[] = {
     {"arclength", "marks at equal steps of u and of arc length s, and s against u",
-     AlwaysNeedsObject, BuildArcLength},
+     AlwaysNeedsObject, BuildArcLength, false},
     {"speed", "distance s(t) and speed v(t) against time, keys marked", AlwaysNeedsObject,
-     BuildSpeed},
+     BuildSpeed, false},
     {"slerp", "lerp, nlerp and slerp on the unit circle, their angular velocity, q versus -q",
-     SlerpNeedsObject, BuildSlerp},
+     SlerpNeedsObject, BuildSlerp, false},
     {"euler", "an axis tip on the sphere: Euler angles versus quaternion slerp", AlwaysNeedsObject,
-     BuildEuler},
+     BuildEuler, false},
     {"channels", "every animated channel against time, keys and tangents marked", AlwaysNeedsObject,
-     BuildChannels},
+     BuildChannels, false},
+    {"strobe", "rendered: K sharp instants as an onion skin beside the motion-blurred frame",
+     NeverNeedsObject, BuildStrobe, true},
+    {"motion", "rendered: a frame with its motion-vector AOV drawn as arrows", NeverNeedsObject,
+     BuildMotion, true},
 };
 
 double ParseNumber(std::string_view text, std::string_view what) {
@@ -176,6 +247,25 @@ double ParseNumber(std::string_view text, std::string_view what) {
 }
 
 }  // namespace
+
+glm::dvec2 ParseSpan(std::string_view text) {
+    const size_t colon = text.find(':');
+    if (colon == std::string_view::npos)
+        throw std::invalid_argument(
+            fmt::format("--span \"{}\": expected START:END in seconds (e.g. 0.5:1.5)", text));
+    const double start = ParseNumber(text.substr(0, colon), "--span start");
+    const double end = ParseNumber(text.substr(colon + 1), "--span end");
+    if (!(end > start))
+        throw std::invalid_argument(
+            fmt::format("--span \"{}\": expected START < END (seconds)", text));
+    return {start, end};
+}
+
+StrobeComposite ParseComposite(std::string_view text) {
+    if (text == "fade") return StrobeComposite::Fade;
+    if (text == "average") return StrobeComposite::Average;
+    throw std::invalid_argument(fmt::format("--composite \"{}\": expected fade or average", text));
+}
 
 std::span<const FigureKind> FigureKinds() {
     return kKinds;

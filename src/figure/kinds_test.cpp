@@ -407,7 +407,12 @@ TEST(FigureKinds, EveryKindBuildsFromAShippedScene) {
         {"slerp", "spinning_top.toml", "top"}, {"euler", "demo.toml", "cube"},
         {"channels", "demo.toml", "cube"},
     };
-    ASSERT_EQ(FigureKinds().size(), std::size(cases));
+    // The rendered kinds (they read meshes) are checked in rendered_kinds_test.cpp.
+    size_t drawn_from_keys = 0;
+    for (const FigureKind& kind : FigureKinds()) drawn_from_keys += !kind.needs_meshes;
+    ASSERT_EQ(drawn_from_keys, std::size(cases));
+    EXPECT_TRUE(FindFigureKind("strobe")->needs_meshes);
+    EXPECT_TRUE(FindFigureKind("motion")->needs_meshes);
     for (const Case& c : cases) {
         const scene::Scene s = LoadShipped(c.scene);
         const FigureKind* kind = FindFigureKind(c.kind);
@@ -420,7 +425,7 @@ TEST(FigureKinds, EveryKindBuildsFromAShippedScene) {
         EXPECT_FALSE(d.marks.empty()) << c.kind;
         EXPECT_FALSE(f.title.empty()) << c.kind;
     }
-    EXPECT_EQ(FindFigureKind("strobe"), nullptr);
+    EXPECT_EQ(FindFigureKind("strobes"), nullptr);
     FigureRequest none;
     EXPECT_THROW(FindFigureKind("arclength")->build(none), std::invalid_argument);
 }
@@ -436,6 +441,13 @@ TEST(FigureKinds, OptionParsing) {
     EXPECT_THROW(ParseAxis("0,0,0"), std::invalid_argument);
     EXPECT_THROW(ParseAxis("1,2"), std::invalid_argument);
     EXPECT_THROW(ParseAxis("up"), std::invalid_argument);
+    EXPECT_EQ(ParseSpan("0.5:1.25"), glm::dvec2(0.5, 1.25));
+    EXPECT_EQ(ParseSpan("-1:0"), glm::dvec2(-1.0, 0.0));
+    EXPECT_THROW(ParseSpan("1:1"), std::invalid_argument);
+    EXPECT_THROW(ParseSpan("0.5"), std::invalid_argument);
+    EXPECT_THROW(ParseSpan("a:1"), std::invalid_argument);
+    EXPECT_EQ(ParseComposite("average"), StrobeComposite::Average);
+    EXPECT_THROW(ParseComposite("max"), std::invalid_argument);
 }
 
 }  // namespace
