@@ -54,28 +54,36 @@ protected:
 };
 
 // Each run costs most of a second of process start-up (Embree, OpenImageIO),
-// so every kind is drawn once as SVG and one kind in the other formats too.
+// so every kind is drawn once as SVG and one kind of each sort (drawn from
+// keys, rendered) in the other formats too. What they draw is checked in
+// figure_content_test.cpp and figure_rendered_test.cpp.
 TEST_F(FigureCli, EveryKindAndEveryFormat) {
     struct Case {
         const char* kind;
         const char* scene;
         const char* object;
+        const char* extra;  // the rendered kinds: tiny and few samples
     };
     const Case cases[] = {
-        {"arclength", "flyer.toml", "dart"},   {"speed", "flyer.toml", "dart"},
-        {"slerp", "spinning_top.toml", "top"}, {"euler", "demo.toml", "cube"},
-        {"channels", "demo.toml", "cube"},
+        {"arclength", "flyer.toml", "dart", ""},
+        {"speed", "flyer.toml", "dart", ""},
+        {"slerp", "spinning_top.toml", "top", ""},
+        {"euler", "demo.toml", "cube", ""},
+        {"channels", "demo.toml", "cube", ""},
+        {"strobe", "flyer.toml", "dart", " --frame 36 --render-width 48 --spp 1 --instants 3"},
+        {"motion", "spinning_top.toml", "top", " --frame 6 --render-width 48 --spp 1"},
     };
     // The magic bytes that open each format.
     const std::pair<const char*, std::string> formats[] = {
         {"svg", "<?xml"}, {"pdf", "%PDF"}, {"png", "\x89PNG"}};
     for (const Case& c : cases) {
         for (const auto& [ext, magic] : formats) {
-            if (std::string(ext) != "svg" && std::string(c.kind) != "arclength") continue;
-            const fs::path out = dir_ / (std::string(c.kind) + "." + ext);
+            const std::string kind = c.kind;
+            if (std::string(ext) != "svg" && kind != "arclength" && kind != "motion") continue;
+            const fs::path out = dir_ / (kind + "." + ext);
             const SmearRun run =
-                RunSmear(std::string("figure ") + c.kind + " " + kScenes + c.scene + " --object " +
-                         c.object + " --out " + out.string() + " --dpi 36");
+                RunSmear("figure " + kind + " " + kScenes + c.scene + " --object " + c.object +
+                         c.extra + " --out " + out.string() + " --dpi 36");
             EXPECT_EQ(run.status, 0) << c.kind << "." << ext << ": " << run.output;
             const std::string data = ReadFile(out);
             EXPECT_EQ(data.rfind(magic, 0), 0u) << out;
@@ -126,6 +134,11 @@ TEST_F(FigureCli, ErrorsNameWhatIsWrong) {
         {"figure speed " + kScenes + "no_such.toml -o dart", "no_such.toml"},
         // One key: the ground does not move.
         {"figure arclength " + flyer + " -o ground", "fewer than two keys"},
+        {"figure strobe " + flyer + " -o ground --render-width 16", "does not move"},
+        {"figure strobe " + flyer + " --span 2:1", "START < END"},
+        {"figure strobe " + flyer + " --composite blend", "expected fade or average"},
+        {"figure motion " + flyer + " --render-width 16 --grid 1", "--grid 1 out of range"},
+        {"figure motion", "needs a SCENE"},
     };
     for (const Case& c : cases) {
         const bool has_out = c.args.find("--out") != std::string::npos;
