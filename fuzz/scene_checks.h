@@ -35,9 +35,21 @@ inline void CheckMesh(const scene::Mesh& mesh, size_t index) {
         Fail(what + ": normals do not match positions");
     if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size())
         Fail(what + ": uvs do not match positions");
+    const auto finite3 = [](const glm::vec3& v) {
+        return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    };
     for (const glm::vec3& p : mesh.positions)
-        if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-            Fail(what + ": non-finite position");
+        if (!finite3(p)) Fail(what + ": non-finite position");
+    for (const glm::vec3& n : mesh.normals)
+        if (!finite3(n)) Fail(what + ": non-finite normal");
+    for (const glm::vec2& t : mesh.uvs)
+        if (!std::isfinite(t.x) || !std::isfinite(t.y)) Fail(what + ": non-finite uv");
+    if (!finite3(mesh.bounds_lower) || !finite3(mesh.bounds_upper))
+        Fail(what + ": non-finite bounds");
+    for (const scene::Material& m : mesh.materials)
+        if (!IsFinite(m.color) || !IsFinite(m.emission) || !std::isfinite(m.roughness) ||
+            !std::isfinite(m.ior))
+            Fail(what + ": .mtl material \"" + m.name + "\" has a non-finite value");
 }
 
 inline void CheckTransformAt(const scene::Scene& scene, int object, double time) {

@@ -111,6 +111,50 @@ bool BuildMesh(const tinyobj::ObjReader& reader, const std::string& display_path
         }
     }
 
+    // NaN or Inf in a normal, a texture coordinate or an .mtl value would
+    // reach the shading as NaN samples: rejected like a vertex.
+    for (size_t i = 0; i < attrib.normals.size(); ++i) {
+        if (!std::isfinite(attrib.normals[i])) {
+            diagnostics->push_back(
+                {Severity::Error,
+                 {display_path, 0, 0},
+                 fmt::format("normal {} has a non-finite component", i / 3 + 1)});
+            return false;
+        }
+    }
+    for (size_t i = 0; i < attrib.texcoords.size(); ++i) {
+        if (!std::isfinite(attrib.texcoords[i])) {
+            diagnostics->push_back(
+                {Severity::Error,
+                 {display_path, 0, 0},
+                 fmt::format("texture coordinate {} has a non-finite component", i / 2 + 1)});
+            return false;
+        }
+    }
+    for (const auto& m : mtls) {
+        const MtlValues v = ToMtlValues(m);
+        const std::pair<const char*, bool> fields[] = {
+            {"Kd", std::isfinite(v.kd[0] + v.kd[1] + v.kd[2])},
+            {"Ks", std::isfinite(v.ks[0] + v.ks[1] + v.ks[2])},
+            {"Ke", std::isfinite(v.ke[0] + v.ke[1] + v.ke[2])},
+            {"Tf", std::isfinite(v.tf[0] + v.tf[1] + v.tf[2])},
+            {"Ns", std::isfinite(v.ns)},
+            {"Ni", std::isfinite(v.ni)},
+            {"d", std::isfinite(v.dissolve)},
+            {"Pr", std::isfinite(v.pbr_roughness)},
+            {"Pm", std::isfinite(v.pbr_metallic)},
+        };
+        for (const auto& [field, finite] : fields) {
+            if (!finite) {
+                diagnostics->push_back(
+                    {Severity::Error,
+                     {display_path, 0, 0},
+                     fmt::format(".mtl material \"{}\": {} is not finite", v.name, field)});
+                return false;
+            }
+        }
+    }
+
     // Materials: the .mtl's entries in order, then a default for faces without one.
     mesh->materials.clear();
     for (const auto& m : mtls) mesh->materials.push_back(MaterialFromMtl(ToMtlValues(m)));
