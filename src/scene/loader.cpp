@@ -5,7 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <climits>
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -499,6 +501,7 @@ struct KeyContext {
     double fps = 24.0;
     const anim::TrackSettings* settings = nullptr;
     glm::dvec3 camera_up{0.0, 1.0, 0.0};
+    std::int64_t max_keys = ResourceLimits{}.max_keys;
 };
 
 // Position, rotation, scale and the curve extras of one key, from `r` (a
@@ -615,7 +618,14 @@ anim::Track ReadTrack(TableReader& r, const KeyContext& kc, const TrackRead& tra
                                 kc.is_camera ? "camera" : "object"));
             return anim::Track();
         }
+        // Each key costs a few KB once built (follow-path frames, arc-length tables).
+        if (static_cast<std::int64_t>(keys->size()) > kc.max_keys) {
+            r.Error("key", LimitMessage("the track", static_cast<std::int64_t>(keys->size()),
+                                        kc.max_keys, "keys", limit_flags::kKeys));
+            return anim::Track();
+        }
         if (shorthand) {
+
             for (std::string_view k : {"position", "rotation", "scale", "look_at"})
                 if (r.Has(k))
                     r.Error(
@@ -809,6 +819,7 @@ private:
     LoadOptions options_;
     std::string display_path_;
     Scene scene_;
+    std::int64_t triangles_ = 0;  // over the meshes loaded so far
 
     const toml::table* SubTable(TableReader& top, std::string_view key) {
         const toml::node* node = top.Node(key);
@@ -837,6 +848,12 @@ private:
         constexpr int64_t kMaxResolution = 65536;
         if (auto v = r.IntegerIn("width", 1, kMaxResolution)) rs.width = static_cast<int>(*v);
         if (auto v = r.IntegerIn("height", 1, kMaxResolution)) rs.height = static_cast<int>(*v);
+        const ResourceLimits& limits = options_.limits;
+        if (const std::int64_t pixels = std::int64_t{rs.width} * rs.height;
+            pixels > limits.max_pixels)
+            r.Error(r.Has("width") ? "width" : "height",
+                    LimitMessage(fmt::format("width x height = {} x {}", rs.width, rs.height),
+                                 pixels, limits.max_pixels, "pixels", limit_flags::kPixels));
         if (auto v = r.NumberIn("fps", 0.0, 10000.0, /*lo_open=*/true)) rs.fps = *v;
         if (const toml::node* frames = r.Node("frames")) {
             constexpr int64_t kFrameLimit = 100000000;
@@ -860,13 +877,23 @@ private:
                         fmt::format(
                             "\"frames\" [{}, {}] is reversed: the first frame comes after the last",
                             first, last));
+                else if (last - first + 1 > limits.max_frames)
+                    r.Error("frames", LimitMessage(fmt::format("\"frames\" [{}, {}]", first, last),
+                                                   last - first + 1, limits.max_frames, "frames",
+                                                   limit_flags::kFrames));
                 else {
+
                     rs.first_frame = static_cast<int>(first);
                     rs.last_frame = static_cast<int>(last);
                 }
             }
         }
-        if (auto v = r.IntegerIn("spp", 1, 1 << 20)) rs.spp = static_cast<int>(*v);
+        const toml::node* spp = r.Node("spp");
+        if (spp && spp->is_integer() && spp->as_integer()->get() > limits.max_spp)
+            r.Error("spp", LimitMessage("\"spp\"", spp->as_integer()->get(), limits.max_spp, "",
+                                        limit_flags::kSpp));
+        else if (auto v = r.IntegerIn("spp", 1, std::min<std::int64_t>(limits.max_spp, INT_MAX)))
+            rs.spp = static_cast<int>(*v);
         if (auto v = r.NumberIn("shutter", 0.0, 1.0)) rs.shutter = *v;
         if (auto v = r.Enum<ShutterPosition>("shutter_position", kShutterPositions))
             rs.shutter_position = *v;
@@ -1078,6 +1105,7 @@ private:
         kc.is_camera = true;
         kc.fps = scene_.render.fps;
         kc.settings = &settings.settings;
+        kc.max_keys = options_.limits.max_keys;
         kc.camera_up = settings.settings.up;
         scene_.camera.track = ReadTrack(r, kc, settings);
     }
@@ -1132,6 +1160,7 @@ private:
             kc.owner = owner;
             kc.fps = scene_.render.fps;
             kc.settings = &settings.settings;
+            kc.max_keys = options_.limits.max_keys;
             d.object.track = ReadTrack(r, kc, settings);
             drafts.push_back(std::move(d));
         }
@@ -1235,6 +1264,16 @@ private:
                                     d.object.name, d.mesh_text, path.string()));
             return -1;
         }
+        const ResourceLimits& limits = options_.limits;
+        if (const std::uintmax_t bytes = fs::file_size(path, ec);
+            !ec && bytes > static_cast<std::uintmax_t>(limits.max_file_mb) << 20) {
+            sink_.Error(d.mesh_loc,
+                        fmt::format("object \"{}\": ", d.object.name) +
+                            LimitMessage(fmt::format("mesh file \"{}\"", d.mesh_text),
+                                         static_cast<std::int64_t>((bytes + (1 << 20) - 1) >> 20),
+                                         limits.max_file_mb, "MB", limit_flags::kFileMb));
+            return -1;
+        }
         std::vector<Diagnostic> messages;
         Mesh mesh;
         const bool ok = LoadObjMesh(path.string(), DisplayPath(d.mesh_text), &mesh, &messages);
@@ -1243,6 +1282,17 @@ private:
                                                 d.object.name, d.mesh_text));
         for (Diagnostic& m : messages) sink_.Add(std::move(m));
         if (!ok) return -1;
+        triangles_ += static_cast<std::int64_t>(mesh.TriangleCount());
+        if (triangles_ > limits.max_triangles) {
+            sink_.Error(d.mesh_loc,
+                        fmt::format("object \"{}\": ", d.object.name) +
+                            LimitMessage(fmt::format("with mesh \"{}\" ({} triangles) the "
+                                                     "scene's triangle count",
+                                                     d.mesh_text, mesh.TriangleCount()),
+                                         triangles_, limits.max_triangles, "triangles",
+                                         limit_flags::kTriangles));
+            return -1;
+        }
         mesh.path = path.string();
         scene_.meshes.push_back(std::move(mesh));
         return static_cast<int>(scene_.meshes.size() - 1);
@@ -1321,9 +1371,24 @@ Scene LoadScene(const std::string& path, const LoadOptions& options) {
     if (!in || fs::is_directory(path, ec))
         throw DiagnosticError(
             Diagnostic{Severity::Error, {path, 0, 0}, "cannot open the scene file"});
-    std::ostringstream text;
-    text << in.rdbuf();
-    return LoadSceneFromString(text.str(), path, options);
+    // Read with a cap: the path may be a pipe, or /dev/zero, that never ends.
+    const std::int64_t limit_mb = options.limits.max_file_mb;
+    const std::uintmax_t cap = static_cast<std::uintmax_t>(limit_mb) << 20;
+    const auto too_large = [&](std::string_view what, std::int64_t mb) {
+        return DiagnosticError(
+            Diagnostic{Severity::Error,
+                       {path, 0, 0},
+                       LimitMessage(what, mb, limit_mb, "MB", limit_flags::kFileMb)});
+    };
+    if (const std::uintmax_t bytes = fs::file_size(path, ec); !ec && bytes > cap)
+        throw too_large("the scene file", static_cast<std::int64_t>((bytes + (1 << 20) - 1) >> 20));
+    std::string text;
+    char buffer[1 << 16];
+    while (in.read(buffer, sizeof buffer) || in.gcount() > 0) {
+        text.append(buffer, static_cast<size_t>(in.gcount()));
+        if (text.size() > cap) throw too_large("the scene file (read so far)", limit_mb + 1);
+    }
+    return LoadSceneFromString(text, path, options);
 }
 
 }  // namespace smear::scene

@@ -9,6 +9,7 @@
 #include "anim/track.h"
 #include "scene/scene.h"
 #include "util/fileloc.h"
+#include "util/limits.h"
 
 namespace smear::scene {
 
@@ -16,6 +17,10 @@ struct LoadOptions {
     // false: objects keep their mesh paths unchecked and Scene::meshes stays
     // empty (Object::mesh = -1). For tools that need only the animation.
     bool load_meshes = true;
+    // What the scene may ask for: pixels, spp, frames, keys per track,
+    // triangles, scene and mesh file sizes. Exceeding one is an error at the
+    // key that asks, naming the limit and its flag.
+    ResourceLimits limits;
 };
 
 // Throws DiagnosticError with every error found (and only errors).
