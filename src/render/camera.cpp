@@ -14,10 +14,14 @@ CameraModel::CameraModel(const scene::Camera& camera, int width, int height)
         throw std::invalid_argument("camera: vertical field of view must be in (0, 180) degrees");
     tan_half_fov_ = std::tan(0.5 * camera.fov_y);
     aspect_ = static_cast<double>(width) / static_cast<double>(height);
+    x_extent_ = tan_half_fov_ * aspect_;
+    x_per_raster_ = 2.0 * x_extent_ / width;
+    y_extent_ = tan_half_fov_;
+    y_per_raster_ = 2.0 * y_extent_ / height;
 }
 
 glm::dmat4 CameraModel::CameraToWorld(double time) const {
-    const anim::Transform t = camera_->track.Evaluate(time);
+    const anim::Transform t = camera_->CameraToWorld(time);
     glm::dmat4 m(glm::mat3_cast(glm::normalize(t.rotation)));
     m[3] = glm::dvec4(t.translation, 1.0);
     return m;
@@ -47,15 +51,17 @@ glm::dmat4 CameraModel::WorldToNdc(double time) const {
 }
 
 glm::dvec3 CameraModel::Position(double time) const {
-    return camera_->track.Evaluate(time).translation;
+    return camera_->CameraToWorld(time).translation;
 }
 
 Ray CameraModel::GenerateRay(const glm::dvec2& raster, double time) const {
-    const anim::Transform t = camera_->track.Evaluate(time);
-    const double x = (2.0 * raster.x / width_ - 1.0) * tan_half_fov_ * aspect_;
-    const double y = (1.0 - 2.0 * raster.y / height_) * tan_half_fov_;
-    const glm::dvec3 local = glm::normalize(glm::dvec3(x, y, -1.0));
-    return {t.translation, glm::normalize(glm::normalize(t.rotation) * local)};
+    const anim::Transform t = camera_->CameraToWorld(time);
+    return GenerateRay(raster, t.translation, glm::normalize(t.rotation));
+}
+
+Ray CameraModel::GenerateRay(const glm::dvec2& raster, const glm::dvec3& position,
+                             const glm::dquat& rotation) const {
+    return {position, glm::normalize(rotation * CameraDirection(raster))};
 }
 
 std::optional<glm::dvec2> CameraModel::Project(const glm::dvec3& world, double time) const {

@@ -3,9 +3,9 @@
 // motion blurs. Raster space: x right, y down, pixel (i, j) covers
 // [i, i+1) x [j, j+1); row 0 is the top of the image.
 
-#include <optional>
-
 #include <glm/glm.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <optional>
 
 #include "scene/scene.h"
 
@@ -31,6 +31,14 @@ public:
     glm::dvec3 Position(double time) const;
 
     Ray GenerateRay(const glm::dvec2& raster, double time) const;
+    // The same ray for a given camera-to-world (unit `rotation`), for callers
+    // that tabulate the camera's motion (renderer.cpp).
+    Ray GenerateRay(const glm::dvec2& raster, const glm::dvec3& position,
+                    const glm::dquat& rotation) const;
+    // The camera-space direction through `raster`, not normalised: (x, y, -1).
+    glm::dvec3 CameraDirection(const glm::dvec2& raster) const {
+        return {raster.x * x_per_raster_ - x_extent_, y_extent_ - raster.y * y_per_raster_, -1.0};
+    }
     // Raster position of a world point, or nothing when it is not in front of
     // the camera.
     std::optional<glm::dvec2> Project(const glm::dvec3& world, double time) const;
@@ -48,6 +56,8 @@ private:
     int height_;
     double tan_half_fov_;
     double aspect_;
+    // x = (2 raster.x / width - 1) tan(fov/2) aspect as one multiply-add, y alike.
+    double x_extent_, x_per_raster_, y_extent_, y_per_raster_;
 };
 
 }  // namespace smear::render

@@ -29,7 +29,7 @@ std::vector<glm::dvec3> Corners(const anim::Bounds3& b) {
 
 bool ChainIsStatic(const scene::Scene& scene, int object) {
     for (int o = object; o >= 0; o = scene.objects[o].parent)
-        if (!scene.objects[o].track.IsStatic()) return false;
+        if (!scene.objects[o].IsStatic()) return false;
     return true;
 }
 
@@ -73,9 +73,6 @@ RTCQuaternionDecomposition ToEmbree(const anim::Transform& t, const glm::dquat& 
     return qd;
 }
 
-glm::dvec3 Vertex(const scene::Mesh& mesh, unsigned triangle, int corner) {
-    return glm::dvec3(mesh.positions[mesh.indices[3 * triangle + corner]]);
-}
 
 }  // namespace
 
@@ -184,6 +181,11 @@ FrameGeometry::FrameGeometry(Device& device, const scene::Scene& scene, const Me
     }
     rtcCommitScene(top_.get());
     device.ThrowIfError("building the frame's top-level scene");
+    static_normal_matrices_.resize(scene.objects.size());
+    for (size_t i = 0; i < scene.objects.size(); ++i)
+        if (instances_[i] && motions_[i].steps.size() == 1)
+            static_normal_matrices_[i] = glm::inverse(
+                glm::transpose(glm::dmat3(InstanceTransform(static_cast<int>(i), 0.0))));
 }
 
 glm::dmat4 FrameGeometry::InstanceTransform(int object, double time) const {
@@ -224,30 +226,76 @@ std::optional<SurfaceHit> FrameGeometry::Intersect(const Ray& ray, double t_max,
     rh.hit.primID = RTC_INVALID_GEOMETRY_ID;
     rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect1(top_.get(), &context, &rh);
-    if (rh.hit.geomID == RTC_INVALID_GEOMETRY_ID || rh.hit.instID[0] == RTC_INVALID_GEOMETRY_ID)
+    return MakeHit(ray, time, rh.hit.geomID, rh.hit.instID[0], rh.hit.primID, rh.ray.tfar, rh.hit.u,
+                   rh.hit.v, glm::vec3(rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z));
+}
+
+void FrameGeometry::Intersect16(const Ray* rays, const double* times, int count,
+                                std::optional<SurfaceHit>* hits) const {
+    if (count < 1 || count > 16) throw std::invalid_argument("Intersect16: 1 to 16 rays");
+    RTCIntersectContext context;
+    rtcInitIntersectContext(&context);
+    context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;  // camera rays of neighbouring pixels
+    alignas(64) RTCRayHit16 rh;
+    alignas(64) int valid[16];
+    for (int k = 0; k < 16; ++k) {
+        valid[k] = k < count ? -1 : 0;
+        RTCRay r;
+        FillRay(r, rays[std::min(k, count - 1)], std::numeric_limits<double>::infinity(),
+                times[std::min(k, count - 1)]);
+        rh.ray.org_x[k] = r.org_x;
+        rh.ray.org_y[k] = r.org_y;
+        rh.ray.org_z[k] = r.org_z;
+        rh.ray.dir_x[k] = r.dir_x;
+        rh.ray.dir_y[k] = r.dir_y;
+        rh.ray.dir_z[k] = r.dir_z;
+        rh.ray.tnear[k] = r.tnear;
+        rh.ray.tfar[k] = r.tfar;
+        rh.ray.time[k] = r.time;
+        rh.ray.mask[k] = r.mask;
+        rh.ray.id[k] = r.id;
+        rh.ray.flags[k] = r.flags;
+        rh.hit.geomID[k] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.primID[k] = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0][k] = RTC_INVALID_GEOMETRY_ID;
+    }
+    rtcIntersect16(valid, top_.get(), &context, &rh);
+    for (int k = 0; k < count; ++k)
+        hits[k] = MakeHit(rays[k], times[k], rh.hit.geomID[k], rh.hit.instID[0][k],
+                          rh.hit.primID[k], rh.ray.tfar[k], rh.hit.u[k], rh.hit.v[k],
+                          glm::vec3(rh.hit.Ng_x[k], rh.hit.Ng_y[k], rh.hit.Ng_z[k]));
+}
+
+std::optional<SurfaceHit> FrameGeometry::MakeHit(const Ray& ray, double time, unsigned geom_id,
+                                                 unsigned inst_id, unsigned prim_id, float tfar,
+                                                 float hit_u, float hit_v,
+                                                 const glm::vec3& embree_ng) const {
+    if (geom_id == RTC_INVALID_GEOMETRY_ID || inst_id == RTC_INVALID_GEOMETRY_ID)
         return std::nullopt;
 
     SurfaceHit hit;
-    hit.object = static_cast<int>(rh.hit.instID[0]);
+    hit.object = static_cast<int>(inst_id);
     hit.mesh = scene_->objects[hit.object].mesh;
-    hit.primitive = rh.hit.primID;
-    hit.distance = rh.ray.tfar;
+    hit.primitive = prim_id;
+    hit.distance = tfar;
     hit.position = ray.origin + hit.distance * ray.direction;
 
     // Normals with the transform Embree intersected at this ray's time.
     const scene::Mesh& mesh = meshes_->mesh(hit.mesh);
+    const std::optional<glm::dmat3>& fixed = static_normal_matrices_[hit.object];
     const glm::dmat3 normal_matrix =
-        glm::inverse(glm::transpose(glm::dmat3(InstanceTransform(hit.object, time))));
-    const glm::dvec3 v0 = Vertex(mesh, hit.primitive, 0);
-    const glm::dvec3 n_local = glm::cross(Vertex(mesh, hit.primitive, 1) - v0,
-                                          Vertex(mesh, hit.primitive, 2) - v0);
+        fixed ? *fixed
+              : glm::inverse(glm::transpose(glm::dmat3(InstanceTransform(hit.object, time))));
+    // Embree's Ng is (v1 - v0) x (v2 - v0) in the mesh's own space, as smear
+    // defines the geometric normal; using it saves fetching three vertices.
+    const glm::dvec3 n_local(embree_ng);
     glm::dvec3 ng = normal_matrix * n_local;
     const double ng_length = glm::length(ng);
     ng = ng_length > 0.0 ? ng / ng_length : -ray.direction;
     hit.geometric_normal = ng;
     hit.shading_normal = ng;
     if (!mesh.normals.empty()) {
-        const double u = rh.hit.u, v = rh.hit.v;
+        const double u = hit_u, v = hit_v;
         const auto normal = [&](int corner) {
             return glm::dvec3(mesh.normals[mesh.indices[3 * hit.primitive + corner]]);
         };

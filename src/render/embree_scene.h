@@ -70,19 +70,35 @@ public:
 
     // `time` is the fraction of the shutter interval in [0, 1] (Embree's ray.time).
     std::optional<SurfaceHit> Intersect(const Ray& ray, double t_max, double time) const;
+    // `count` (1 to 16) unbounded rays traced as one rtcIntersect16 packet:
+    // coherent camera rays trace about 3x faster than one by one (measured by
+    // bench/render_bench on scenes/bench.toml). hits[i]
+    // is what Intersect(rays[i], infinity, times[i]) finds, up to Embree's
+    // packet and single-ray kernels rounding alike.
+    void Intersect16(const Ray* rays, const double* times, int count,
+                     std::optional<SurfaceHit>* hits) const;
     bool Occluded(const Ray& ray, double t_max, double time) const;
 
     // Object-to-world as Embree interpolates it at `time` (column-major 3x4 in a dmat4).
     glm::dmat4 InstanceTransform(int object, double time) const;
 
     const std::vector<ObjectMotion>& motions() const { return motions_; }
+    // The frame's top-level Embree scene (for benchmarks tracing it directly).
+    RTCScene embree_scene() const { return top_.get(); }
 
 private:
+    std::optional<SurfaceHit> MakeHit(const Ray& ray, double time, unsigned geom_id,
+                                      unsigned inst_id, unsigned prim_id, float tfar, float u,
+                                      float v, const glm::vec3& embree_ng) const;
+
     Device* device_;
     const scene::Scene* scene_;
     const MeshLibrary* meshes_;
     std::vector<ObjectMotion> motions_;
     std::vector<GeometryHandle> instances_;  // by object index (null when not rendered)
+    // Inverse-transpose of the object-to-world matrix of objects with one time
+    // step (computed once per frame instead of once per hit); empty otherwise.
+    std::vector<std::optional<glm::dmat3>> static_normal_matrices_;
     SceneHandle top_;
 };
 

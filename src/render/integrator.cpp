@@ -41,11 +41,31 @@ const Bsdf& MaterialTable::ForHit(int object, unsigned primitive) const {
     return own.empty() ? fallback_ : own.front();
 }
 
+PathSample EyeLightLi(const MaterialTable& materials, const Ray& camera_ray,
+                      const std::optional<SurfaceHit>& hit) {
+    PathSample result;
+    result.rays = 1;
+    if (!hit) return result;
+    const Bsdf& bsdf = materials.ForHit(hit->object, hit->primitive);
+    result.hit = true;
+    result.albedo = bsdf.Albedo();
+    result.normal = hit->shading_normal;
+    result.radiance = result.albedo * std::abs(glm::dot(hit->shading_normal, camera_ray.direction));
+    return result;
+}
+
 PathIntegrator::PathIntegrator(const FrameGeometry& geometry, const LightSet& lights,
                                const MaterialTable& materials, int max_bounces)
     : geometry_(&geometry), lights_(&lights), materials_(&materials), max_bounces_(max_bounces) {}
 
 PathSample PathIntegrator::Li(const Ray& camera_ray, double time, Sampler& sampler) const {
+    return Li(camera_ray, time,
+              geometry_->Intersect(camera_ray, std::numeric_limits<double>::infinity(), time),
+              sampler);
+}
+
+PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
+                              const std::optional<SurfaceHit>& camera_hit, Sampler& sampler) const {
     PathSample result;
     glm::dvec3 beta(1.0);
     Ray ray = camera_ray;
@@ -55,7 +75,8 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time, Sampler& sampl
     constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
     for (int depth = 0;; ++depth) {
-        const std::optional<SurfaceHit> hit = geometry_->Intersect(ray, kInfinity, time);
+        const std::optional<SurfaceHit> hit =
+            depth == 0 ? camera_hit : geometry_->Intersect(ray, kInfinity, time);
         ++result.rays;
         const std::optional<LightHit> sphere =
             lights_->IntersectSpheres(ray.origin, ray.direction, hit ? hit->distance : kInfinity);

@@ -7,9 +7,9 @@
 // in the LightSet, so no NEE and no MIS weight for them: full weight).
 
 #include <cstdint>
-#include <vector>
-
 #include <glm/glm.hpp>
+#include <optional>
+#include <vector>
 
 #include "render/bsdf.h"
 #include "render/camera.h"
@@ -42,6 +42,20 @@ struct PathSample {
     std::uint64_t rays = 0;      // rays traced, for the statistics
 };
 
+// What a camera sample computes.
+enum class Shading {
+    PathTraced,  // PathIntegrator: every light path up to max_bounces
+    // One ray per camera sample, radiance = albedo * |cos| between the shading
+    // normal and the ray ("eye light", a headlight at the camera); the
+    // benchmark's primary-ray mode and a fast layout preview.
+    EyeLight,
+};
+
+// The eye-light estimate for one camera ray (Shading::EyeLight) whose hit
+// (FrameGeometry::Intersect) is `hit`. Misses are black.
+PathSample EyeLightLi(const MaterialTable& materials, const Ray& camera_ray,
+                      const std::optional<SurfaceHit>& hit);
+
 class PathIntegrator {
 public:
     PathIntegrator(const FrameGeometry& geometry, const LightSet& lights,
@@ -51,6 +65,11 @@ public:
     // Consumes the sampler's dimensions from 3 on, 7 per bounce, in the order
     // sampling.h fixes.
     PathSample Li(const Ray& camera_ray, double time, Sampler& sampler) const;
+    // The same, with the camera ray already traced (`camera_hit` is what
+    // FrameGeometry::Intersect finds for it), so camera rays can be traced in
+    // packets. The sampler must be at dimension 3 of the camera sample.
+    PathSample Li(const Ray& camera_ray, double time, const std::optional<SurfaceHit>& camera_hit,
+                  Sampler& sampler) const;
 
     // Bounces after which Russian roulette may end a path.
     static constexpr int kRussianRouletteDepth = 3;

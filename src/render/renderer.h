@@ -9,7 +9,9 @@
 // whatever the thread count or tile order.
 
 #include <cstdint>
+#include <functional>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -29,7 +31,35 @@ struct RenderOptions {
     int threads = 0;               // 0 = every core
     double motion_tolerance_pixels = 0.1;
     int tile_size = 16;
+    Shading shading = Shading::PathTraced;
+    // Called from the worker threads after each finished tile with the rays it
+    // traced (for progress bars); must be thread-safe.
+    std::function<void(std::uint64_t rays)> on_tile_done;
+    // Polled before each tile; once it returns true the remaining tiles are
+    // skipped and Render() throws RenderInterrupted.
+    std::function<bool()> should_stop;
 };
+
+// Render() stopped early because RenderOptions::should_stop asked it to.
+class RenderInterrupted : public std::runtime_error {
+public:
+    RenderInterrupted() : std::runtime_error("render interrupted") {}
+};
+
+// Tiles a frame of this size is split into (what on_tile_done counts up to).
+int TileCount(int width, int height, int tile_size);
+
+// One camera ray as Embree receives it (float, time = shutter fraction).
+struct CameraRaySample {
+    glm::vec3 origin;
+    glm::vec3 direction;
+    float time;
+};
+// The camera rays Render() traces for `options`, in its order: tile by tile,
+// every pixel's spp samples (row-major), then every pixel's centre ray.
+// Shading::EyeLight traces exactly these and no others (the benchmark replays
+// them on bare Embree).
+std::vector<CameraRaySample> CameraRays(const scene::Scene& scene, const RenderOptions& options);
 
 // Per-pixel buffers, rows top to bottom. The AOVs:
 //   alpha: fraction of camera samples that hit geometry or a sphere light;
@@ -72,6 +102,9 @@ struct FrameStats {
     uint64_t seed = 0;
     double build_seconds = 0.0;  // Embree top-level scene for this frame
     double trace_seconds = 0.0;
+    // CPU time the tiles took, summed over threads: what the trace cost when
+    // other processes share the cores and wall time overstates it.
+    double trace_cpu_seconds = 0.0;
     std::uint64_t rays = 0;      // approximate (summed per tile)
     std::uint64_t nonfinite_samples = 0;  // NaN/Inf path samples dropped
     std::vector<ObjectSteps> objects;     // rendered objects only

@@ -26,12 +26,21 @@ uint64_t HashCombine(uint64_t h, uint64_t v) {
 
 namespace {
 
-uint32_t ReverseBits32(uint32_t v) {
-    v = (v << 16) | (v >> 16);
-    v = ((v & 0x00ff00ffu) << 8) | ((v & 0xff00ff00u) >> 8);
-    v = ((v & 0x0f0f0f0fu) << 4) | ((v & 0xf0f0f0f0u) >> 4);
-    v = ((v & 0x33333333u) << 2) | ((v & 0xccccccccu) >> 2);
-    v = ((v & 0x55555555u) << 1) | ((v & 0xaaaaaaaau) >> 1);
+inline uint32_t ReverseBits32(uint32_t v) {
+    v = __builtin_bswap32(v);
+    v = ((v & 0x0f0f0f0fu) << 4) | ((v >> 4) & 0x0f0f0f0fu);
+    v = ((v & 0x33333333u) << 2) | ((v >> 2) & 0x33333333u);
+    v = ((v & 0x55555555u) << 1) | ((v >> 1) & 0x55555555u);
+    return v;
+}
+
+// The Laine-Karras hash on a bit-reversed value (see FastOwenScramble).
+inline uint32_t LaineKarrasPermutation(uint32_t v, uint32_t seed) {
+    v ^= v * 0x3d20adeau;
+    v += seed;
+    v *= (seed >> 16) | 1u;
+    v ^= v * 0x05526c56u;
+    v ^= v * 0x53a22864u;
     return v;
 }
 
@@ -46,6 +55,28 @@ constexpr std::array<uint32_t, 32> MakeSobolDimension1() {
 constexpr std::array<uint32_t, 32> kSobolDimension1 = MakeSobolDimension1();
 static_assert(kSobolDimension1[1] == 0xc0000000u && kSobolDimension1[2] == 0xa0000000u &&
               kSobolDimension1[3] == 0xf0000000u && kSobolDimension1[4] == 0x88000000u);
+
+// The same columns bit-reversed: the scrambler works on reversed values, so
+// building the point reversed saves a reversal per value.
+constexpr std::array<uint32_t, 32> MakeSobolDimension1Reversed() {
+    std::array<uint32_t, 32> c{};
+    for (int j = 0; j < 32; ++j) {
+        uint32_t r = 0;
+        for (int b = 0; b < 32; ++b)
+            if (kSobolDimension1[j] & (1u << b)) r |= 1u << (31 - b);
+        c[j] = r;
+    }
+    return c;
+}
+constexpr std::array<uint32_t, 32> kSobolDimension1Reversed = MakeSobolDimension1Reversed();
+
+// Sobol' dimension 1 of index i, bit-reversed.
+inline uint32_t SobolDimension1Reversed(uint32_t i) {
+    uint32_t v = 0;
+    for (int j = 0; i != 0; ++j, i >>= 1)
+        if (i & 1u) v ^= kSobolDimension1Reversed[j];
+    return v;
+}
 
 // 32-bit fixed point to [0,1): exact in double, so never rounds up to 1.
 double FixedToUnit(uint32_t v) {
@@ -81,6 +112,10 @@ uint32_t OwenScramble(uint32_t v, uint32_t seed) {
     return v;
 }
 
+uint32_t FastOwenScramble(uint32_t v, uint32_t seed) {
+    return ReverseBits32(LaineKarrasPermutation(ReverseBits32(v), seed));
+}
+
 uint32_t PermutationElement(uint32_t i, uint32_t n, uint32_t seed) {
     // Kensler, "Correlated Multi-Jittered Sampling" (2013): a hash that is a
     // bijection on [0, 2^k), cycle-walked until it lands in [0, n).
@@ -110,7 +145,8 @@ uint32_t PermutationElement(uint32_t i, uint32_t n, uint32_t seed) {
         i &= w;
         i ^= i >> 5;
     } while (i >= n);
-    return (i + seed) % n;
+    // n a power of two (the usual spp): the same value without a division.
+    return (n & (n - 1)) == 0 ? (i + seed) & (n - 1) : (i + seed) % n;
 }
 
 Sampler::Sampler(uint64_t seed, int frame, int samples_per_pixel)
@@ -123,28 +159,48 @@ Sampler::Sampler(uint64_t seed, int frame, int samples_per_pixel)
 }
 
 void Sampler::StartPixelSample(int x, int y, int sample_index) {
-    pixel_hash_ =
-        HashCombine(HashCombine(frame_seed_, static_cast<uint64_t>(static_cast<int64_t>(x))),
-                    static_cast<uint64_t>(static_cast<int64_t>(y)));
+    if (!pixel_valid_ || x != pixel_x_ || y != pixel_y_) {
+        pixel_hash_ =
+            HashCombine(HashCombine(frame_seed_, static_cast<uint64_t>(static_cast<int64_t>(x))),
+                        static_cast<uint64_t>(static_cast<int64_t>(y)));
+        pixel_x_ = x;
+        pixel_y_ = y;
+        pixel_valid_ = true;
+        dimension_hash_valid_ = 0;
+    }
     sample_index_ = sample_index;
+    sample_hash_valid_ = false;
     dimension_ = 0;
 }
 
-uint64_t Sampler::DimensionHash(int dimension) const {
-    return HashCombine(pixel_hash_, static_cast<uint64_t>(dimension));
+uint64_t Sampler::DimensionHash(int dimension) {
+    if (dimension >= kLowDiscrepancyDimensions)
+        return HashCombine(pixel_hash_, static_cast<uint64_t>(dimension));
+    const uint32_t bit = 1u << dimension;
+    if (!(dimension_hash_valid_ & bit)) {
+        const uint64_t h = HashCombine(pixel_hash_, static_cast<uint64_t>(dimension));
+        dimension_hash_[dimension] = h;
+        second_axis_seed_[dimension] = static_cast<uint32_t>(HashCombine(h, kTagSecondAxis) >> 32);
+        dimension_hash_valid_ |= bit;
+    }
+    return dimension_hash_[dimension];
 }
 
 uint32_t Sampler::PermutedIndex(uint64_t hash) const {
     // Indices beyond spp continue the sequence block by block, each block permuted alike.
     uint32_t n = static_cast<uint32_t>(samples_per_pixel_);
     uint32_t i = static_cast<uint32_t>(sample_index_);
+    if (i < n) return PermutationElement(i, n, static_cast<uint32_t>(hash));  // no division
     return (i / n) * n + PermutationElement(i % n, n, static_cast<uint32_t>(hash));
 }
 
-double Sampler::HashedUniform(int dimension) const {
-    uint64_t h = HashCombine(
-        HashCombine(HashCombine(pixel_hash_, kTagHashed), static_cast<uint64_t>(sample_index_)),
-        static_cast<uint64_t>(dimension));
+double Sampler::HashedUniform(int dimension) {
+    if (!sample_hash_valid_) {
+        sample_hash_ =
+            HashCombine(HashCombine(pixel_hash_, kTagHashed), static_cast<uint64_t>(sample_index_));
+        sample_hash_valid_ = true;
+    }
+    uint64_t h = HashCombine(sample_hash_, static_cast<uint64_t>(dimension));
     return static_cast<double>(h >> 11) * 0x1p-53;  // 53 bits: [0, 1 - 2^-53]
 }
 
@@ -153,7 +209,10 @@ double Sampler::Get1D() {
     if (d >= kLowDiscrepancyDimensions) return HashedUniform(d);
     uint64_t h = DimensionHash(d);
     uint32_t index = PermutedIndex(h);
-    return FixedToUnit(OwenScramble(SobolSample32(index, 0), static_cast<uint32_t>(h >> 32)));
+    // FastOwenScramble(SobolSample32(index, 0)), with the two reversals of the
+    // van der Corput point cancelled.
+    return FixedToUnit(
+        ReverseBits32(LaineKarrasPermutation(index, static_cast<uint32_t>(h >> 32))));
 }
 
 glm::dvec2 Sampler::Get2D() {
@@ -162,9 +221,11 @@ glm::dvec2 Sampler::Get2D() {
     if (d + 1 >= kLowDiscrepancyDimensions) return {HashedUniform(d), HashedUniform(d + 1)};
     uint64_t h = DimensionHash(d);
     uint32_t index = PermutedIndex(h);
-    uint32_t seed_y = static_cast<uint32_t>(HashCombine(h, kTagSecondAxis) >> 32);
-    return {FixedToUnit(OwenScramble(SobolSample32(index, 0), static_cast<uint32_t>(h >> 32))),
-            FixedToUnit(OwenScramble(SobolSample32(index, 1), seed_y))};
+    const uint32_t seed_y = second_axis_seed_[d];  // cached with h
+    // FastOwenScramble of SobolSample32(index, 0) and (index, 1), one reversal each.
+    return {
+        FixedToUnit(ReverseBits32(LaineKarrasPermutation(index, static_cast<uint32_t>(h >> 32)))),
+        FixedToUnit(ReverseBits32(LaineKarrasPermutation(SobolDimension1Reversed(index), seed_y)))};
 }
 
 Frame Frame::FromZ(const glm::dvec3& n) {

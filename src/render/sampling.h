@@ -27,8 +27,9 @@ uint64_t HashCombine(uint64_t h, uint64_t v);
 //
 // Dimensions [0, kLowDiscrepancyDimensions) are low discrepancy: a Get2D uses the
 // first two dimensions of Sobol' (a (0,2)-sequence in base 2), a Get1D its first
-// dimension (van der Corput), each nested-uniform (Owen) scrambled with a seed
-// hashed from (seed, frame, pixel, dimension), and with the sample index put
+// dimension (van der Corput), each Owen scrambled (FastOwenScramble: the
+// Laine-Karras hash, ~10 instructions instead of OwenScramble's 31 hashes) with
+// a seed hashed from (seed, frame, pixel, dimension), and with the sample index put
 // through a random permutation of [0, spp) from the same hash so different
 // dimensions are decorrelated (pbrt-v4's PaddedSobolSampler). Guarantees, for
 // spp = 2^m and sample indices 0..spp-1 of one pixel:
@@ -49,18 +50,30 @@ public:
     double Get1D();                                         // in [0,1)
     glm::dvec2 Get2D();                                     // in [0,1)^2, consumes 2 dimensions
     int dimension() const { return dimension_; }
+    // Continues the current pixel sample at `dimension` (a caller that drew
+    // the first dimensions earlier): the values are those the sample has there.
+    void SkipToDimension(int dimension) { dimension_ = dimension; }
     int samples_per_pixel() const { return samples_per_pixel_; }
 
 private:
-    uint64_t DimensionHash(int dimension) const;
+    uint64_t DimensionHash(int dimension);
     uint32_t PermutedIndex(uint64_t hash) const;
-    double HashedUniform(int dimension) const;
+    double HashedUniform(int dimension);
 
     uint64_t frame_seed_ = 0;  // hash of (seed, frame)
     int samples_per_pixel_ = 1;
     uint64_t pixel_hash_ = 0;  // hash of (seed, frame, x, y)
     int sample_index_ = 0;
     int dimension_ = 0;
+    // Caches of values that depend on the pixel (or the pixel sample) only, so
+    // a pixel's spp samples hash them once: they never change the values.
+    int pixel_x_ = 0, pixel_y_ = 0;
+    bool pixel_valid_ = false;
+    uint32_t dimension_hash_valid_ = 0;  // bit d: dimension_hash_[d] is current
+    uint64_t dimension_hash_[kLowDiscrepancyDimensions] = {};
+    uint32_t second_axis_seed_[kLowDiscrepancyDimensions] = {};  // Get2D's y scramble seed
+    bool sample_hash_valid_ = false;
+    uint64_t sample_hash_ = 0;  // hash of (pixel, hashed-domain tag, sample index)
 };
 // Fixed dimension order used by the integrator per camera sample:
 //   0-1 pixel position (Get2D), 2 time (Get1D), then per bounce: light choice (1D),
@@ -72,6 +85,12 @@ uint32_t SobolSample32(uint32_t i, int dimension);
 // Nested uniform scrambling (Owen 1995) of a 32-bit fixed-point value: bit b is
 // flipped by a hash of `seed` and all more significant bits.
 uint32_t OwenScramble(uint32_t v, uint32_t seed);
+// The Laine-Karras construction with Vegdahl's constants (as pbrt-v4's
+// FastOwenScrambler): on the bit-reversed value, additions and multiplications
+// only carry towards more significant bits, so output bit b depends on input
+// bit b and the bits above it only: a nested scramble that keeps every net
+// property of the input, at ~10 instructions. What the Sampler uses.
+uint32_t FastOwenScramble(uint32_t v, uint32_t seed);
 // Element i of a pseudo-random permutation of [0, n) selected by `seed` (Kensler 2013).
 uint32_t PermutationElement(uint32_t i, uint32_t n, uint32_t seed);
 

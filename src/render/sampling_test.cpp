@@ -214,6 +214,30 @@ TEST(SobolSample32, FirstPointsMatchTheSequence) {
     }
 }
 
+TEST(FastOwenScramble, IsANestedPermutationOfEveryDyadicLevel) {
+    // A nested scramble maps each elementary interval [a/2^k, (a+1)/2^k) onto
+    // one such interval, bijectively at every level k: the top k output bits
+    // are a permutation of the top k input bits. Checked exhaustively for the
+    // top 8 bits (the lower 24 are held at a fixed pattern).
+    for (uint32_t seed : {0u, 1u, 0x9e3779b9u, 0xdeadbeefu}) {
+        for (int k = 1; k <= 8; ++k) {
+            std::vector<int> image_of(1u << k, -1);
+            std::set<uint32_t> seen;
+            for (uint32_t top = 0; top < (1u << 8); ++top) {
+                const uint32_t v = (top << 24) | 0x00a5c3e1u;
+                const uint32_t prefix_in = v >> (32 - k);
+                const uint32_t prefix_out = FastOwenScramble(v, seed) >> (32 - k);
+                if (image_of[prefix_in] < 0) image_of[prefix_in] = static_cast<int>(prefix_out);
+                ASSERT_EQ(image_of[prefix_in], static_cast<int>(prefix_out))
+                    << "seed " << seed << " level " << k
+                    << ": the prefix's image depends on lower bits";
+                seen.insert(prefix_out);
+            }
+            EXPECT_EQ(seen.size(), 1u << k) << "seed " << seed << " level " << k;
+        }
+    }
+}
+
 TEST(PermutationElement, IsAPermutation) {
     for (uint32_t n : {1u, 2u, 3u, 16u, 100u, 257u})
         for (uint32_t seed : {0u, 1u, 0xdeadbeefu}) {
