@@ -24,6 +24,9 @@ find_package(embree 3.13 REQUIRED)
 find_package(TBB REQUIRED)
 find_package(OpenEXR REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# Debian builds tinygltf as a shared library (README.Debian): link it, do not
+# define TINYGLTF_IMPLEMENTATION.
+find_package(TinyGLTF REQUIRED)
 find_package(PkgConfig REQUIRED)
 # Debian's OpenImageIO CMake config names /usr/include/opencv4, which does not
 # exist, so find_package(OpenImageIO CONFIG) fails; pkg-config is reliable.
@@ -41,6 +44,9 @@ endif()
 add_subdirectory(src/util)
 add_subdirectory(src/anim)
 add_subdirectory(src/scene)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/gltf/CMakeLists.txt)  # while the importer is being written
+  add_subdirectory(src/gltf)
+endif()
 add_subdirectory(src/image)
 add_subdirectory(src/render)
 add_subdirectory(src/figure)

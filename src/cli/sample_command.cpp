@@ -146,8 +146,12 @@ void RunSample(const SampleOptions& o, const scene::Scene& scene,
     for (double t : times) {
         Sample s;
         s.time = t;
-        s.transform =
-            (object < 0 || o.local) ? track->Evaluate(t) : scene.WorldTransform(object, t);
+        // Imported glTF nodes and cameras carry channels instead of a track.
+        if (object < 0)
+            s.transform = scene.camera.CameraToWorld(t);
+        else
+            s.transform = o.local ? scene.objects[static_cast<size_t>(object)].LocalTransform(t)
+                                  : scene.WorldTransform(object, t);
         if (arc_length) s.s = track->DistanceAt(t);
         samples.push_back(s);
     }

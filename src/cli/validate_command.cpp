@@ -41,10 +41,13 @@ void Validate(const std::string& path) {
             scene.materials.size() == 1 ? "" : "s", scene.lights.size(),
             scene.lights.size() == 1 ? "" : "s")
             .c_str());
-    std::printf("%s\n", fmt::format("  camera: fov {:.4g} deg, {}",
-                                    scene.camera.fov_y * 180.0 / 3.14159265358979323846,
-                                    TrackSummary(scene.camera.track))
-                            .c_str());
+    std::printf("%s\n",
+                fmt::format("  camera: fov {:.4g} deg, {}",
+                            scene.camera.fov_y * 180.0 / 3.14159265358979323846,
+                            scene.camera.node_chain.empty()
+                                ? TrackSummary(scene.camera.track)
+                                : "glTF camera node, " + scene.camera.node_chain.back().Describe())
+                    .c_str());
     for (const scene::Object& o : scene.objects) {
         std::string what = "no mesh (a transform for its children)";
         if (o.mesh >= 0) {
@@ -59,7 +62,9 @@ void Validate(const std::string& path) {
             parent =
                 fmt::format(", parent \"{}\"", scene.objects[static_cast<size_t>(o.parent)].name);
         std::printf("%s\n", fmt::format("  object \"{}\": {}, {}{}", o.name, what,
-                                        TrackSummary(o.track), parent)
+                                        o.channels ? "glTF " + o.channels->Describe()
+                                                   : TrackSummary(o.track),
+                                        parent)
                                 .c_str());
     }
 }

@@ -16,6 +16,7 @@
 
 #include "anim/error.h"
 #include "anim/rotation.h"
+#include "gltf/importer.h"
 #include "scene/obj.h"
 #include "scene/toml_reader.h"
 #include "util/text.h"
@@ -105,8 +106,10 @@ std::string_view NameOf(const EnumName<E> (&names)[N], E value) {
 // ---------------------------------------------------------------------------
 // Allowed keys of each table.
 
-constexpr std::string_view kTopKeys[] = {"format",   "render", "camera",
-                                         "material", "light",  "object"};
+constexpr std::string_view kTopKeys[] = {"format",   "render", "camera", "material",
+                                         "light",    "object", "import"};
+constexpr std::string_view kImportKeys[] = {"gltf",     "animation", "camera",
+                                            "material", "materials", "prefix"};
 constexpr std::string_view kRenderKeys[] = {
     "width",   "height",           "fps",           "frames",          "spp",
     "shutter", "shutter_position", "shutter_curve", "rolling_shutter", "max_bounces",
@@ -625,7 +628,6 @@ anim::Track ReadTrack(TableReader& r, const KeyContext& kc, const TrackRead& tra
             return anim::Track();
         }
         if (shorthand) {
-
             for (std::string_view k : {"position", "rotation", "scale", "look_at"})
                 if (r.Has(k))
                     r.Error(
@@ -810,6 +812,7 @@ public:
         ReadLights(top);
         ReadCamera(top);
         ReadObjects(top);
+        ReadImports(top);
         Finish();
         return std::move(scene_);
     }
@@ -882,7 +885,6 @@ private:
                                                    last - first + 1, limits.max_frames, "frames",
                                                    limit_flags::kFrames));
                 else {
-
                     rs.first_frame = static_cast<int>(first);
                     rs.last_frame = static_cast<int>(last);
                 }
@@ -1083,7 +1085,8 @@ private:
     void ReadCamera(TableReader& top) {
         const toml::table* table = SubTable(top, "camera");
         if (!table) {
-            if (!top.Has("camera"))
+            // An imported glTF camera may stand in; ReadImports checks.
+            if (!top.Has("camera") && !top.Has("import"))
                 sink_.Error({display_path_, 1, 1},
                             "scene: missing [camera] table (fov_deg and a position or keys)");
             return;
@@ -1296,6 +1299,217 @@ private:
         mesh.path = path.string();
         scene_.meshes.push_back(std::move(mesh));
         return static_cast<int>(scene_.meshes.size() - 1);
+    }
+
+    // [[import]] gltf = "shot.glb": the file's nodes become objects after the
+    // scene's own, its meshes and lights join the scene's; its camera and its
+    // animation's frame range apply unless the scene gives its own.
+    void ReadImports(TableReader& top) {
+        const toml::array* array = TableArray(top, "import");
+        const toml::table* render = top.Node("render") ? top.Node("render")->as_table() : nullptr;
+        const bool frames_given = render && render->contains("frames");
+        const bool height_given = render && render->contains("height");
+        const bool camera_given = top.Has("camera");
+        bool camera_taken = false, frames_taken = false, all_imported = true;
+        for (size_t i = 0; array && i < array->size(); ++i) {
+            const toml::table& table = *array->get(i)->as_table();
+            const std::string context = fmt::format("import {}", i + 1);
+            TableReader r(table, context, sink_, kImportKeys);
+            const size_t errors_before = sink_.ErrorCount();
+            gltf::ImportOptions options;
+            options.load_meshes = options_.load_meshes;
+            const std::optional<std::string> file = r.String("gltf");
+            if (!r.Has("gltf")) r.Missing("gltf", "the .gltf or .glb file to import");
+            if (const toml::node* a = r.Node("animation")) {
+                if (a->is_string())
+                    options.animation_name = a->as_string()->get();
+                else if (a->is_integer() && a->as_integer()->get() >= 0)
+                    options.animation_index = a->as_integer()->get();
+                else
+                    r.Error("animation",
+                            fmt::format("\"animation\" must be an animation's name or its index "
+                                        "(0, 1, ...), got {}",
+                                        DescribeNode(*a)));
+            }
+            const std::optional<std::string> camera = r.String("camera");
+            const std::optional<std::string> prefix = r.String("prefix");
+            int material = -1;
+            if (auto name = r.String("material")) material = FindMaterial(r, "material", *name);
+            std::vector<std::pair<std::string, int>> material_map;
+            std::vector<FileLoc> material_map_locs;
+            if (const toml::node* m = r.Node("materials")) {
+                if (const toml::table* t = m->as_table()) {
+                    for (auto&& [key, value] : *t) {
+                        const FileLoc loc = sink_.At(key.source());
+                        if (!value.is_string()) {
+                            sink_.Error(loc,
+                                        fmt::format("{}: materials.{} must name a [[material]], "
+                                                    "got {}",
+                                                    context, key.str(), DescribeNode(value)));
+                            continue;
+                        }
+                        const int index = FindMaterialAt(loc, context, value.as_string()->get());
+                        material_map.emplace_back(std::string(key.str()), index);
+                        material_map_locs.push_back(loc);
+                    }
+                } else {
+                    r.Error("materials",
+                            fmt::format("\"materials\" must be a table of glTF material name = "
+                                        "scene material name, got {}",
+                                        DescribeNode(*m)));
+                }
+                if (material >= 0)
+                    r.Error("materials",
+                            "give either \"material\" (for every mesh) or "
+                            "\"materials\", not both");
+            }
+            if (camera && camera_given)
+                r.Warning("camera",
+                          "\"camera\" is unused: the scene's [camera] table overrides "
+                          "imported cameras");
+            if (!file || file->empty() || sink_.ErrorCount() != errors_before) {
+                if (file && file->empty()) r.Error("gltf", "\"gltf\" must not be empty");
+                all_imported = false;
+                continue;
+            }
+            const fs::path path = ResolvePath(*file);
+            std::error_code ec;
+            if (!fs::is_regular_file(path, ec)) {
+                r.Error("gltf", fmt::format("glTF file \"{}\" not found (looked for {})", *file,
+                                            path.string()));
+                all_imported = false;
+                continue;
+            }
+            gltf::Import imported;
+            try {
+                imported = gltf::ImportGltf(path.string(), DisplayPath(*file), options);
+            } catch (const gltf::UnknownAnimation& e) {
+                r.Error("animation", e.what());
+                all_imported = false;
+                continue;
+            } catch (const DiagnosticError& e) {
+                r.Error("gltf", fmt::format("could not import \"{}\"", *file));
+                for (const Diagnostic& d : e.diagnostics()) sink_.Add(d);
+                all_imported = false;
+                continue;
+            }
+            for (Diagnostic& w : imported.warnings) sink_.Add(std::move(w));
+            scene_.source_files.push_back(imported.path);
+            for (const std::string& f : imported.external_files) scene_.source_files.push_back(f);
+
+            // Material overrides, by the glTF material names.
+            for (size_t k = 0; k < material_map.size(); ++k) {
+                const std::string& name = material_map[k].first;
+                const auto& names = imported.material_names;
+                if (std::find(names.begin(), names.end(), name) == names.end()) {
+                    std::vector<std::string_view> candidates(names.begin(), names.end());
+                    std::string list;
+                    for (const std::string& n : names)
+                        list += fmt::format("{}\"{}\"", list.empty() ? "" : ", ", n);
+                    sink_.Error(
+                        material_map_locs[k],
+                        fmt::format("{}: \"{}\" has no material \"{}\"{}; it has {}", context,
+                                    *file, name, DidYouMean(name, candidates), list));
+                }
+            }
+            const int mesh_offset = static_cast<int>(scene_.meshes.size());
+            for (Mesh& mesh : imported.meshes) {
+                for (Material& m : mesh.materials)
+                    for (const auto& [name, index] : material_map)
+                        if (m.name == name && index >= 0)
+                            m = scene_.materials[static_cast<size_t>(index)];
+                scene_.meshes.push_back(std::move(mesh));
+            }
+            const int object_offset = static_cast<int>(scene_.objects.size());
+            for (Object& o : imported.objects) {
+                o.name = prefix.value_or("") + o.name;
+                if (const int clash = scene_.FindObject(o.name); clash >= 0)
+                    r.Error("gltf",
+                            fmt::format("node \"{}\" of \"{}\" has the name of object \"{}\" "
+                                        "({}); give this import a \"prefix\"",
+                                        o.name, *file, o.name,
+                                        scene_.objects[static_cast<size_t>(clash)].loc.ToString()));
+                if (o.mesh >= 0) o.mesh += mesh_offset;
+                if (o.parent >= 0) o.parent += object_offset;
+                if (o.mesh >= 0 && material >= 0) o.material = material;
+                o.loc = r.TableLoc();
+                scene_.objects.push_back(std::move(o));
+            }
+            for (Light& light : imported.lights) {
+                light.loc = r.TableLoc();
+                scene_.lights.push_back(std::move(light));
+            }
+
+            if (!camera_given && !camera_taken) {
+                const gltf::ImportedCamera* chosen = nullptr;
+                for (const gltf::ImportedCamera& c : imported.cameras)
+                    if (!camera || c.node_name == *camera ||
+                        prefix.value_or("") + c.node_name == *camera) {
+                        chosen = &c;
+                        break;
+                    }
+                if (camera && !chosen) {
+                    std::vector<std::string_view> names;
+                    std::string list;
+                    for (const gltf::ImportedCamera& c : imported.cameras) {
+                        names.push_back(c.node_name);
+                        list += fmt::format("{}\"{}\"", list.empty() ? "" : ", ", c.node_name);
+                    }
+                    r.Error("camera",
+                            fmt::format("\"{}\" has no perspective camera on a node named "
+                                        "\"{}\"{}; {}",
+                                        *file, *camera, DidYouMean(*camera, names),
+                                        list.empty() ? "it has none" : "it has " + list));
+                    all_imported = false;  // the camera error stands for the missing one
+                } else if (chosen) {
+                    scene_.camera = chosen->camera;
+                    scene_.camera.loc = r.TableLoc();
+                    camera_taken = true;
+                    if (!height_given && chosen->aspect_ratio > 0.0)
+                        scene_.render.height =
+                            std::max(1, static_cast<int>(std::lround(scene_.render.width /
+                                                                     chosen->aspect_ratio)));
+                }
+            } else if (camera && !camera_given) {
+                r.Warning("camera", fmt::format("\"camera\" is unused: an earlier import "
+                                                "already supplied the camera"));
+            }
+
+            // The animation's keyed span, frame F at time F / fps, rounded to
+            // whole frames; several imports take the union.
+            if (!frames_given && imported.animation >= 0) {
+                const double fps = scene_.render.fps;
+                const int first = static_cast<int>(std::lround(imported.start_time * fps));
+                const int last = static_cast<int>(std::lround(imported.end_time * fps));
+                RenderSettings& rs = scene_.render;
+                rs.first_frame = frames_taken ? std::min(rs.first_frame, first) : first;
+                rs.last_frame = frames_taken ? std::max(rs.last_frame, last) : last;
+                frames_taken = true;
+                if (rs.last_frame > rs.first_frame && rs.output.find('#') == std::string::npos)
+                    r.Warning("gltf",
+                              fmt::format("the animation spans frames {}..{} but \"output\" "
+                                          "\"{}\" has no #### frame-number placeholder",
+                                          rs.first_frame, rs.last_frame, rs.output));
+            }
+        }
+        if (top.Has("import") && !camera_given && !camera_taken && all_imported)
+            sink_.Error({display_path_, 1, 1},
+                        "scene: missing [camera] table (fov_deg and a position or keys), and no "
+                        "imported glTF file has a perspective camera");
+    }
+
+    int FindMaterial(TableReader& r, std::string_view key, const std::string& name) {
+        return FindMaterialAt(r.KeyLoc(key), r.context(), name);
+    }
+
+    int FindMaterialAt(const FileLoc& loc, const std::string& context, const std::string& name) {
+        std::vector<std::string_view> names;
+        for (const Material& m : scene_.materials) names.push_back(m.name);
+        auto it = std::find(names.begin(), names.end(), name);
+        if (it != names.end()) return static_cast<int>(it - names.begin());
+        sink_.Error(loc, fmt::format("{}: unknown material \"{}\"{}", context, name,
+                                     DidYouMean(name, names)));
+        return -1;
     }
 
     void Finish() {

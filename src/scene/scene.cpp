@@ -20,10 +20,18 @@ int Scene::FindObject(const std::string& name) const {
 }
 
 anim::Transform Scene::WorldTransform(int object, double time) const {
-    anim::Transform world = objects[object].track.Evaluate(time);
+    anim::Transform world = objects[object].LocalTransform(time);
     // The loader rejects cycles, so walking up the parents terminates.
     for (int p = objects[object].parent; p >= 0; p = objects[p].parent)
-        world = anim::Compose(objects[p].track.Evaluate(time), world);
+        world = anim::Compose(objects[p].LocalTransform(time), world);
+    return world;
+}
+
+anim::Transform Camera::CameraToWorld(double time) const {
+    if (node_chain.empty()) return track.Evaluate(time);
+    anim::Transform world = node_chain.front().Evaluate(time);
+    for (size_t i = 1; i < node_chain.size(); ++i)
+        world = anim::Compose(world, node_chain[i].Evaluate(time));
     return world;
 }
 

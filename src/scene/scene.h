@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "anim/track.h"
+#include "anim/trs_channels.h"
 #include "util/fileloc.h"
 
 namespace smear::scene {
@@ -98,13 +99,27 @@ struct Object {
     int material = -1;  // index into Scene::materials; -1 = the mesh's own .mtl
     int parent = -1;    // index into Scene::objects; keys are local to the parent
     anim::Track track;
+    // An imported glTF node: per-property channels, each with its own key
+    // times, replacing `track` (which then stays the identity).
+    std::optional<anim::TrsChannels> channels;
     FileLoc loc;
+
+    // Relative to the parent: the channels when there are any, else the track.
+    anim::Transform LocalTransform(double time) const {
+        return channels ? channels->Evaluate(time) : track.Evaluate(time);
+    }
+    bool IsStatic() const { return channels ? channels->IsStatic() : track.IsStatic(); }
 };
 
 struct Camera {
     double fov_y = 0.6981317007977318;  // radians (40 degrees); vertical field of view
     anim::Track track;                  // camera-to-world; the camera looks down -Z
+    // An imported glTF camera: the channels of its node and of every ancestor,
+    // root first. When not empty, their composition replaces `track`.
+    std::vector<anim::TrsChannels> node_chain;
     FileLoc loc;
+
+    anim::Transform CameraToWorld(double time) const;
 };
 
 struct Scene {
@@ -116,13 +131,17 @@ struct Scene {
     std::vector<Material> materials;
     std::vector<Light> lights;
     std::vector<Object> objects;  // parents before children
+    // Files other than the scene file and its OBJ meshes that the scene was
+    // loaded from (imported glTF files, their external buffers and images),
+    // absolute: what a settings hash must cover besides Mesh::path.
+    std::vector<std::string> source_files;
     // Messages that did not stop loading (OBJ warnings, unused keys); the
     // commands print them.
     std::vector<Diagnostic> warnings;
 
     int FindObject(const std::string& name) const;  // -1 if none
-    // The object's transform in world space at `time`: its track composed
-    // with every ancestor's, evaluated at the same time.
+    // The object's transform in world space at `time`: its local transform
+    // composed with every ancestor's, evaluated at the same time.
     anim::Transform WorldTransform(int object, double time) const;
 };
 

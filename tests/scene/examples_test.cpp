@@ -44,9 +44,12 @@ TEST(ExampleScenes, EveryOneLoadsCleanly) {
             ASSERT_GE(o.mesh, 0) << o.name;
             EXPECT_GT(s.meshes[static_cast<size_t>(o.mesh)].TriangleCount(), 0u) << o.name;
         }
-        // Each example's meshes stay small enough to keep in the repository.
+        // Each example's meshes stay small enough to keep in the repository;
+        // the benchmark scene is the exception the render benchmark needs
+        // (at least 200k triangles), capped at a few megabytes per mesh.
+        const bool benchmark = path.filename() == "bench.toml";
         for (const scene::Mesh& m : s.meshes)
-            EXPECT_LT(fs::file_size(m.path), 200u * 1024u) << m.path;
+            EXPECT_LT(fs::file_size(m.path), (benchmark ? 5u * 1024u : 200u) * 1024u) << m.path;
     }
 }
 
