@@ -5,6 +5,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <algorithm>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <utility>
@@ -46,6 +47,11 @@ void SetExitCode(int code) { g_exit_code = code; }
 
 int main(int argc, char** argv) {
     using namespace smear::cli;
+    // A write past `ulimit -f` (or a filesystem's file-size limit) raises
+    // SIGXFSZ, whose default action kills the process mid-write and leaves
+    // the temporary file behind. Ignored, the write fails with EFBIG instead
+    // and takes the ordinary error path: a message, the temporary removed.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{
         "smear renders scene files of keyframed meshes into motion-blurred OpenEXR image "
         "sequences.\nRun `smear COMMAND --help` for a command's options.",
