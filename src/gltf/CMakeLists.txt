@@ -12,7 +12,7 @@ file(GLOB SMEAR_GLTF_TESTS CONFIGURE_DEPENDS *_test.cpp)
 foreach(test_source ${SMEAR_GLTF_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   smear_add_test(NAME gltf_${test_name} SOURCES ${test_source}
-    LIBS smear_gltf smear_scene nlohmann_json::nlohmann_json)
+    LIBS smear_gltf smear_scene smear_render nlohmann_json::nlohmann_json)
 endforeach()
 # cli_test drives the smear binary.
 if(TARGET gltf_cli_test)

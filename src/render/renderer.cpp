@@ -10,6 +10,7 @@
 #include <chrono>
 #include <cmath>
 #include <ctime>
+#include <limits>
 #include <stdexcept>
 
 #include "render/camera.h"
@@ -365,8 +366,12 @@ RenderedFrame Renderer::Render(const RenderOptions& options) const {
                 }
                 tile_rays += ps.rays;
                 glm::dvec3 L = ps.radiance;
-                if (!std::isfinite(L.x + L.y + L.z)) {
-                    // Counted and reported; a NaN must not poison the pixel.
+                const double largest = std::max({std::abs(L.x), std::abs(L.y), std::abs(L.z)});
+                if (!std::isfinite(L.x + L.y + L.z) ||
+                    largest > std::numeric_limits<float>::max()) {
+                    // Counted and reported; a NaN must not poison the pixel,
+                    // nor a value no float pixel can hold (its square would
+                    // also overflow the variance).
                     ++tile_nonfinite;
                     L = glm::dvec3(0.0);
                 }
@@ -393,7 +398,8 @@ RenderedFrame Renderer::Render(const RenderOptions& options) const {
                 const double sample_variance =
                     spp > 1 ? std::max(0.0, (sum.sum_squares[c] - sum.sum[c] * mean[c]) / (n - 1.0))
                             : 0.0;
-                img.variance[3 * p + c] = static_cast<float>(sample_variance / n);
+                img.variance[3 * p + c] = static_cast<float>(
+                    std::min(sample_variance / n, double{std::numeric_limits<float>::max()}));
             }
             img.alpha[p] = static_cast<float>(sum.coverage / n);
         }
@@ -481,6 +487,7 @@ std::string SceneSettingsHash(const scene::Scene& scene, const RenderOptions& op
                               const ExrOptions& exr) {
     image::Fnv1a64 h;
     if (!scene.path.empty()) h.AddFile(scene.path);
+    for (const std::string& file : scene.source_files) h.AddFile(file);  // imported glTF files
     for (const scene::Mesh& mesh : scene.meshes) {
         if (!mesh.path.empty()) {
             h.AddFile(mesh.path);
@@ -520,6 +527,13 @@ std::vector<float> Plane(const std::vector<float>& interleaved, int stride, int 
     for (size_t i = 0; i < plane.size(); ++i) plane[i] = interleaved[i * stride + channel];
     return plane;
 }
+
+// A pixel brighter than half can hold (a visible sun) would be written as Inf
+// in a half channel: it saturates instead (--float keeps the value).
+std::vector<float> HalfSafe(std::vector<float> values) {
+    for (float& v : values) v = std::clamp(v, -kHalfMax, kHalfMax);
+    return values;
+}
 }  // namespace
 
 image::ExrFrame MakeExrFrame(const scene::Scene& scene, const RenderedFrame& frame,
@@ -533,7 +547,9 @@ image::ExrFrame MakeExrFrame(const scene::Scene& scene, const RenderedFrame& fra
     const bool half = !options.full_float;
     const char* rgb[] = {"R", "G", "B"};
     const char* xyz[] = {"X", "Y", "Z"};
-    for (int c = 0; c < 3; ++c) exr.channels.push_back({rgb[c], Plane(b.color, 3, c), half});
+    for (int c = 0; c < 3; ++c)
+        exr.channels.push_back(
+            {rgb[c], half ? HalfSafe(Plane(b.color, 3, c)) : Plane(b.color, 3, c), half});
     exr.channels.push_back({"A", b.alpha, half});
     exr.channels.push_back({"Z", b.depth, false});
     for (int c = 0; c < 3; ++c)

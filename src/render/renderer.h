@@ -88,6 +88,9 @@ struct FrameBuffers {
 // comparisons (which fail on Inf) still work.
 inline constexpr float kNoHitDepth = 1e10f;
 
+// The largest finite half: half colour channels saturate here (MakeExrFrame).
+inline constexpr float kHalfMax = 65504.0f;
+
 struct ObjectSteps {
     std::string name;
     int steps = 1;
@@ -138,8 +141,9 @@ struct ExrOptions {
     std::string hash;         // smear/hash
 };
 
-// 64-bit FNV-1a over the scene file's bytes, every mesh file's bytes (or the
-// in-memory mesh when there is no file) and every setting that changes pixels.
+// 64-bit FNV-1a over the scene file's bytes, every imported file's
+// (Scene::source_files), every mesh file's bytes (or the in-memory mesh when
+// there is no file) and every setting that changes pixels.
 std::string SceneSettingsHash(const scene::Scene& scene, const RenderOptions& options,
                               const ExrOptions& exr);
 
