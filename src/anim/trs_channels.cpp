@@ -9,9 +9,14 @@
 namespace smear::anim {
 namespace {
 
+// Shortest text that reads back as the same number; key times read from
+// float32 files print as the float they were ("0.53", not 0.5299999713897705).
 std::string Number(double value) {
     char buffer[64];
-    const auto result = std::to_chars(buffer, buffer + sizeof buffer, value);
+    const auto as_float = static_cast<float>(value);
+    const auto result = static_cast<double>(as_float) == value
+                            ? std::to_chars(buffer, buffer + sizeof buffer, as_float)
+                            : std::to_chars(buffer, buffer + sizeof buffer, value);
     return std::string(buffer, result.ptr);
 }
 
