@@ -73,8 +73,8 @@ constexpr std::array<uint32_t, 32> kSobolDimension1Reversed = MakeSobolDimension
 // Sobol' dimension 1 of index i, bit-reversed.
 inline uint32_t SobolDimension1Reversed(uint32_t i) {
     uint32_t v = 0;
-    for (int j = 0; i != 0; ++j, i >>= 1)
-        if (i & 1u) v ^= kSobolDimension1Reversed[j];
+    // Branch-free: the index bits are as good as random to a branch predictor.
+    for (int j = 0; i != 0; ++j, i >>= 1) v ^= kSobolDimension1Reversed[j] & (0u - (i & 1u));
     return v;
 }
 
