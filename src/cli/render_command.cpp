@@ -270,7 +270,7 @@ void Render(const RenderArgs& args) {
     const double scene_setup_seconds = SecondsSince(setup_start);
 
     std::unique_ptr<image::PreviewVideo> preview;
-    if (args.preview)
+    if (args.preview && !frames.empty())  // an empty farm chunk makes no movie
         preview = std::make_unique<image::PreviewVideo>(ffmpeg, *args.preview, width, height,
                                                         scene.render.fps / range.step);
 
@@ -407,10 +407,13 @@ void Render(const RenderArgs& args) {
 
     if (preview) preview->Finish();
     write_stats(true, false);
+    if (frames.empty())
+        say(progress, fmt::format("chunk {} of frames {}-{} holds no frames: nothing to render",
+                                  args.chunk.value_or("1/1"), range.first, range.last));
     say(progress,
         fmt::format("rendered {} frame{}{} in {:.1f} s{}", rendered, rendered == 1 ? "" : "s",
                     skipped > 0 ? fmt::format(", skipped {} complete (--resume)", skipped) : "",
-                    SecondsSince(start), args.preview ? "; preview: " + *args.preview : ""));
+                    SecondsSince(start), preview ? "; preview: " + *args.preview : ""));
 }
 
 void AddRenderCommand(CLI::App& app) {

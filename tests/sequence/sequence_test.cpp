@@ -500,6 +500,11 @@ TEST_F(Sequence, PreviewIsAnH264MovieWithOneFramePerRenderedFrame) {
     ASSERT_EQ(r.exit_code, 0) << r.err;
     EXPECT_EQ(FramesIn(Stats("q.json"), "skipped").size(), 3u);
     EXPECT_EQ(Probe(Path("movies/q.mp4"))["nb_read_frames"], "3");
+    // An empty farm chunk (3 shares of 2 frames) renders nothing and makes no movie.
+    const RunResult empty = Render("--frames 1-2 --chunk 1/3 --preview movies/empty.mp4");
+    ASSERT_EQ(empty.exit_code, 0) << empty.err;
+    EXPECT_NE(empty.err.find("holds no frames"), std::string::npos) << empty.err;
+    EXPECT_FALSE(fs::exists(Path("movies/empty.mp4")));
 }
 
 TEST_F(Sequence, PreviewWithoutFfmpegFailsBeforeRendering) {
