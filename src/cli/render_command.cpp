@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <filesystem>
@@ -25,6 +26,8 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/limit_options.h"
+#include "cli/output_guard.h"
 #include "image/exr_output.h"
 #include "image/frame_status.h"
 #include "image/image_io.h"
@@ -70,6 +73,7 @@ struct RenderArgs {
     bool quiet = false;
     std::optional<std::string> resolution;
     std::string shading = "path";
+    ResourceLimits limits;
 };
 
 double SecondsSince(Clock::time_point start) {
@@ -204,16 +208,27 @@ void Render(const RenderArgs& args) {
     std::optional<Chunk> chunk;
     if (args.chunk) chunk = ParseChunk(*args.chunk);
 
-    scene::Scene scene = scene::LoadScene(args.scene);
+    scene::LoadOptions load;
+    load.limits = args.limits;
+    scene::Scene scene = scene::LoadScene(args.scene, load);
     for (const Diagnostic& w : scene.warnings) std::fprintf(stderr, "%s\n", w.ToString().c_str());
-    if (args.resolution)
+    if (args.resolution) {
         std::tie(scene.render.width, scene.render.height) = ParseResolution(*args.resolution);
+        CheckLimit("--resolution " + *args.resolution,
+                   std::int64_t{scene.render.width} * scene.render.height, args.limits.max_pixels,
+                   "pixels", limit_flags::kPixels);
+    }
+    if (args.spp) CheckLimit("--spp", *args.spp, args.limits.max_spp, "", limit_flags::kSpp);
     const int width = scene.render.width, height = scene.render.height;
 
     FrameRange range{scene.render.first_frame, scene.render.last_frame, 1};
     if (args.frame) range.first = range.last = *args.frame;
     if (args.frames) range = ParseFrameRange(*args.frames);
     range.step = args.frame_step;
+    // Before FramesOf holds them all.
+    CheckLimit(fmt::format("the frame range {}-{}", range.first, range.last),
+               (std::int64_t{range.last} - range.first) / range.step + 1, args.limits.max_frames,
+               "frames", limit_flags::kFrames);
     const std::vector<int> frames = chunk ? FramesOfChunk(range, *chunk) : FramesOf(range);
 
     // --out is relative to where the user typed it; the scene's own output
@@ -225,6 +240,15 @@ void Render(const RenderArgs& args) {
         fs::path(names.For(frames.empty() ? range.first : frames.front())).extension() == ".png")
         throw std::invalid_argument(
             "--png writes a PNG beside each EXR, but --out already ends in .png");
+    // Refused before the first frame, not discovered by destroying an input.
+    const InputGuard inputs(SceneInputs(scene));
+    for (int f : frames) {
+        inputs.Refuse(names.For(f), fmt::format("frame {}'s output", f));
+        if (args.png) inputs.Refuse(PngBeside(names.For(f)), fmt::format("frame {}'s PNG", f));
+    }
+    if (args.stats) inputs.Refuse(*args.stats, "--stats");
+    if (args.preview) inputs.Refuse(*args.preview, "--preview");
+    CheckSceneImages(scene, args.limits);
 
     render::RenderOptions options;
     options.spp = args.spp;
@@ -283,7 +307,7 @@ void Render(const RenderArgs& args) {
                   {"hash", frames.empty() ? "" : hash_of(frames.front())},
                   {"scene_setup_seconds", scene_setup_seconds},
                   {"frames", json::array()}};
-    uint64_t total_rays = 0, total_samples = 0;
+    uint64_t total_rays = 0, total_samples = 0, total_nonfinite = 0;
     double total_trace = 0.0, total_build = 0.0;
     int rendered = 0, skipped = 0;
     std::vector<bool> done(frames.size(), false);
@@ -298,6 +322,7 @@ void Render(const RenderArgs& args) {
             {"trace_seconds", total_trace},
             {"rays", total_rays},
             {"samples", total_samples},
+            {"nonfinite_samples", total_nonfinite},
             {"mrays_per_second",
              total_trace > 0.0 ? 1e-6 * static_cast<double>(total_rays) / total_trace : 0.0},
             {"peak_rss_bytes", PeakRssBytes()},
@@ -362,10 +387,21 @@ void Render(const RenderArgs& args) {
 
             const render::FrameStats& s = result.stats;
             total_rays += s.rays;
+            total_nonfinite += s.nonfinite_samples;
             total_samples += static_cast<uint64_t>(width) * static_cast<uint64_t>(height) *
                              static_cast<uint64_t>(s.spp);
             total_trace += s.trace_seconds;
             total_build += s.build_seconds;
+            if (!args.full_float) {
+                const auto bright =
+                    std::count_if(result.image.color.begin(), result.image.color.end(),
+                                  [](float v) { return std::abs(v) > render::kHalfMax; });
+                if (bright > 0)
+                    progress.Message(fmt::format(
+                        "smear: warning: frame {}: {} colour values above {} (the largest half) "
+                        "were saturated; --float keeps them",
+                        frame, bright, render::kHalfMax));
+            }
             colour = std::move(result.image.color);
             result.image = {};  // the peak RSS below is measured without this frame's buffers
             for (const render::ObjectSteps& o : s.objects)
@@ -480,6 +516,7 @@ void AddRenderCommand(CLI::App& app) {
         "--shading", args->shading,
         "path (the path tracer) or eye-light (albedo x cosine to the camera, one ray per "
         "sample: a fast layout preview)");
+    AddLimitOptions(cmd, &args->limits);
     cmd->callback([args]() { Render(*args); });
 }
 
