@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/limit_options.h"
 #include "figure/canvas.h"
 #include "figure/figures.h"
 #include "scene/loader.h"
@@ -38,6 +39,7 @@ struct FigureCommandOptions {
     int threads = 0;
     std::string span;
     std::string composite = "fade";
+    ResourceLimits limits;
 };
 
 // "WxH" in points.
@@ -100,7 +102,8 @@ void RunFigure(const FigureCommandOptions& o) {
     std::optional<scene::Scene> scene;
     if (!o.scene.empty()) {
         // Only the rendered kinds read the meshes; the others need the animation alone.
-        scene = scene::LoadScene(o.scene, scene::LoadOptions{.load_meshes = kind->needs_meshes});
+        scene = scene::LoadScene(
+            o.scene, scene::LoadOptions{.load_meshes = kind->needs_meshes, .limits = o.limits});
         for (const Diagnostic& w : scene->warnings)
             std::fprintf(stderr, "%s\n", w.ToString().c_str());
     } else if (needs_object) {
@@ -198,6 +201,7 @@ void AddFigureCommand(CLI::App& app) {
     cmd->add_option("--arrow-scale", o->arrow_scale,
                     "motion: drawn arrow length per pixel of motion (default: a 1-2-5 number that "
                     "keeps arrows within the grid)");
+    AddLimitOptions(cmd, &o->limits);
     cmd->callback([o]() { RunFigure(*o); });
 }
 

@@ -13,6 +13,7 @@
 
 #include "anim/transform.h"
 #include "cli/command.h"
+#include "cli/limit_options.h"
 #include "scene/loader.h"
 #include "util/text.h"
 
@@ -27,6 +28,7 @@ struct SampleOptions {
     std::vector<std::string> ranges;
     std::string format = "json";
     bool local = false;
+    ResourceLimits limits;
 };
 
 struct Sample {
@@ -195,6 +197,7 @@ void AddSampleCommand(CLI::App& app) {
     cmd->add_flag("--local", o->local,
                   "Print the object's own keyed transform (relative to its parent) instead of its "
                   "world transform");
+    AddLimitOptions(cmd, &o->limits);
     cmd->callback([o, cmd, time, frame, range]() {
         if (o->times.empty() && o->frames.empty() && o->ranges.empty())
             throw std::invalid_argument(
@@ -213,8 +216,8 @@ void AddSampleCommand(CLI::App& app) {
             if (opt == range && ri < o->ranges.size()) requests.push_back({'r', ri++});
         }
         // Sampling needs only the animation, so meshes are not read.
-        const scene::Scene scene =
-            scene::LoadScene(o->scene, scene::LoadOptions{.load_meshes = false});
+        const scene::Scene scene = scene::LoadScene(
+            o->scene, scene::LoadOptions{.load_meshes = false, .limits = o->limits});
         for (const Diagnostic& w : scene.warnings)
             std::fprintf(stderr, "%s\n", w.ToString().c_str());
         std::vector<double> times;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "cli/command.h"
+#include "cli/limit_options.h"
 #include "scene/loader.h"
 
 namespace smear::cli {
@@ -26,8 +27,10 @@ std::string TrackSummary(const anim::Track& track) {
     return text;
 }
 
-void Validate(const std::string& path) {
-    const scene::Scene scene = scene::LoadScene(path);
+void Validate(const std::string& path, const ResourceLimits& limits) {
+    scene::LoadOptions load;
+    load.limits = limits;
+    const scene::Scene scene = scene::LoadScene(path, load);
     for (const Diagnostic& w : scene.warnings) std::fprintf(stderr, "%s\n", w.ToString().c_str());
     const scene::RenderSettings& r = scene.render;
     std::printf(
@@ -77,7 +80,9 @@ void AddValidateCommand(CLI::App& app) {
                            "summary per object. Exit code 0 when the scene is valid, 1 otherwise.");
     auto path = std::make_shared<std::string>();
     cmd->add_option("SCENE", *path, "The scene file (TOML, see scenes/README.md)")->required();
-    cmd->callback([path]() { Validate(*path); });
+    auto limits = std::make_shared<ResourceLimits>();
+    AddLimitOptions(cmd, limits.get());
+    cmd->callback([path, limits]() { Validate(*path, *limits); });
 }
 
 }  // namespace
