@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "cli/command.h"
+#include "cli/output_guard.h"
 #include "image/compare.h"
 #include "image/heatmap.h"
 #include "image/image_io.h"
@@ -542,7 +543,16 @@ int RunDiff(DiffArgs a) {
         o.error = fmt::format("{} is a directory but {} is not: give two files or two directories",
                               ref_dir ? a.ref : a.test, ref_dir ? a.test : a.ref);
     } else {
-        o = ComparePair(a, a.ref, a.test, a.diff_image, a.heatmap);
+        // --diff-image or --heatmap naming an input would destroy it.
+        try {
+            const InputGuard inputs({{a.ref, "the reference image"}, {a.test, "the test image"}});
+            if (!a.diff_image.empty()) inputs.Refuse(a.diff_image, "--diff-image");
+            if (!a.heatmap.empty()) inputs.Refuse(a.heatmap, "--heatmap");
+        } catch (const std::invalid_argument& e) {
+            o.status = Status::FileError;
+            o.error = e.what();
+        }
+        if (o.error.empty()) o = ComparePair(a, a.ref, a.test, a.diff_image, a.heatmap);
     }
     if (!o.error.empty()) std::fprintf(stderr, "smear diff: error: %s\n", o.error.c_str());
     if (a.json) {
