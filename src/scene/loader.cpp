@@ -994,6 +994,11 @@ private:
                 double strength = 1.0;
                 if (auto s = r.NumberIn("strength", 0.0, std::nullopt)) strength = *s;
                 m.emission = radiance * strength;
+                // Each finite, the product may still overflow (1e300 x 1e10).
+                if (!std::isfinite(m.emission.x + m.emission.y + m.emission.z))
+                    r.Error(r.Has("strength") ? "strength" : "emission",
+                            fmt::format("emission {} x strength {} overflows to infinity",
+                                        Vec3Text(radiance), FormatNumber(strength)));
                 if (!r.Has("emission") && !r.Has("color") && !r.Has("strength"))
                     r.Warning("type",
                               "emissive material without \"emission\", \"color\" or \"strength\" "

@@ -47,6 +47,10 @@ const NonFiniteCase kCases[] = {
      "material \"m\": \"color\" element 1 must be finite"},
     {"emission strength", "[[material]]\nname = \"m\"\ntype = \"emissive\"\n@strength = inf\n",
      "\"strength\" must be a finite number, got inf"},
+    {"emission times strength overflows",
+     "[[material]]\nname = \"m\"\ntype = \"emissive\"\nemission = [1e300, 1, 1]\n@strength = "
+     "1e10\n",
+     "emission [1e+300, 1.0, 1.0] x strength 10000000000.0 overflows to infinity"},
     {"glass ior", "[[material]]\nname = \"m\"\ntype = \"glass\"\n@ior = nan\n",
      "\"ior\" must be a finite number"},
     {"metal roughness", "[[material]]\nname = \"m\"\ntype = \"metal\"\n@roughness = nan\n",
