@@ -56,6 +56,10 @@ std::optional<double> IntersectSphere(const glm::dvec3& o, const glm::dvec3& d, 
     if (!(a > 0.0)) return std::nullopt;
     glm::dvec3 f = o - c;
     double b = glm::dot(f, d);  // half of the linear coefficient
+    // From outside, heading away from the centre (or past it): both roots are
+    // behind the origin. Decided before the division and square root, as it
+    // is for about half of all rays.
+    if (b >= 0.0 && glm::dot(f, f) > r * r) return std::nullopt;
     glm::dvec3 perpendicular = f - (b / a) * d;
     double disc = a * (r * r - glm::dot(perpendicular, perpendicular));  // = b^2 - a c
     if (disc < 0.0) return std::nullopt;

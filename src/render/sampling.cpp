@@ -116,7 +116,9 @@ uint32_t FastOwenScramble(uint32_t v, uint32_t seed) {
     return ReverseBits32(LaineKarrasPermutation(ReverseBits32(v), seed));
 }
 
-uint32_t PermutationElement(uint32_t i, uint32_t n, uint32_t seed) {
+namespace {
+// PermutationElement's body, inlined into the sampler's hot path.
+inline __attribute__((always_inline)) uint32_t Permute(uint32_t i, uint32_t n, uint32_t seed) {
     // Kensler, "Correlated Multi-Jittered Sampling" (2013): a hash that is a
     // bijection on [0, 2^k), cycle-walked until it lands in [0, n).
     uint32_t w = n - 1;
@@ -147,6 +149,11 @@ uint32_t PermutationElement(uint32_t i, uint32_t n, uint32_t seed) {
     } while (i >= n);
     // n a power of two (the usual spp): the same value without a division.
     return (n & (n - 1)) == 0 ? (i + seed) & (n - 1) : (i + seed) % n;
+}
+}  // namespace
+
+uint32_t PermutationElement(uint32_t i, uint32_t n, uint32_t seed) {
+    return Permute(i, n, seed);
 }
 
 Sampler::Sampler(uint64_t seed, int frame, int samples_per_pixel)
@@ -190,8 +197,8 @@ uint32_t Sampler::PermutedIndex(uint64_t hash) const {
     // Indices beyond spp continue the sequence block by block, each block permuted alike.
     uint32_t n = static_cast<uint32_t>(samples_per_pixel_);
     uint32_t i = static_cast<uint32_t>(sample_index_);
-    if (i < n) return PermutationElement(i, n, static_cast<uint32_t>(hash));  // no division
-    return (i / n) * n + PermutationElement(i % n, n, static_cast<uint32_t>(hash));
+    if (i < n) return Permute(i, n, static_cast<uint32_t>(hash));  // no division
+    return (i / n) * n + Permute(i % n, n, static_cast<uint32_t>(hash));
 }
 
 double Sampler::HashedUniform(int dimension) {
