@@ -36,6 +36,7 @@
 #include "render/renderer.h"
 #include "scene/loader.h"
 #include "util/atomic_file.h"
+#include "util/checked_write.h"
 #include "util/frame_pattern.h"
 #include "util/frame_range.h"
 #include "util/progress.h"
@@ -161,11 +162,10 @@ std::vector<float> ColourOfExr(const std::string& path) {
 
 void WriteJsonAtomic(const std::string& path, const json& document) {
     AtomicFile file(path);
-    {
-        std::ofstream out(file.temp_path(), std::ios::trunc);
-        out << document.dump(2) << "\n";
-        if (!out) throw std::runtime_error("cannot write " + path);
-    }
+    const std::string text = document.dump(2) + "\n";
+    // Checked to the last byte: an ofstream loses a failure at its final flush.
+    WriteFileChecked(file.temp_path(),
+                     {reinterpret_cast<const unsigned char*>(text.data()), text.size()});
     file.Commit();
 }
 
@@ -379,8 +379,14 @@ void Render(const RenderArgs& args) {
                 return report_interrupt(frame);
             }
             const Clock::time_point write_start = Clock::now();
-            image::WriteExrAtomic(file.temp_path(), render::MakeExrFrame(scene, result, exr));
-            file.Commit();
+            try {
+                image::WriteExrAtomic(file.temp_path(), render::MakeExrFrame(scene, result, exr));
+                file.Commit();
+            } catch (const std::runtime_error& e) {
+                // Frames already written stay; this one leaves no file behind.
+                throw std::runtime_error(
+                    fmt::format("frame {}: {} not written: {}", frame, output, e.what()));
+            }
             const double write_seconds = SecondsSince(write_start);
             done[i] = true;
             ++rendered;

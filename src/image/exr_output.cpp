@@ -7,8 +7,12 @@
 #include <fstream>
 #include <memory>
 #include <stdexcept>
+#include <system_error>
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
+
+#include "util/checked_write.h"
 
 namespace smear::image {
 namespace {
@@ -93,13 +97,23 @@ void WriteExrAtomic(const std::string& path, const ExrFrame& frame) {
     {
         auto out = OIIO::ImageOutput::create("openexr");
         if (!out) throw fail("OpenImageIO has no OpenEXR writer: " + OIIO::geterror());
-        if (!out->open(temporary.string(), spec)) throw fail(out->geterror());
+        // Encoded in memory, then written with every system call checked: the
+        // OpenEXR writer loses an error at its final flush (a full disk,
+        // ulimit -f) and would leave a short file that looks written.
+        OIIO::Filesystem::IOVecOutput encoded;
+        if (!out->set_ioproxy(&encoded) || !out->open(temporary.string(), spec))
+            throw fail(out->geterror());
         if (!out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data())) {
             const std::string message = out->geterror();
             out->close();
             throw fail(message);
         }
         if (!out->close()) throw fail(out->geterror());
+        try {
+            WriteFileChecked(temporary.string(), encoded.buffer());
+        } catch (const std::system_error& e) {
+            throw fail(e.code().message());
+        }
     }
     fs::rename(temporary, target, ec);
     if (ec) throw fail("cannot rename " + temporary.string() + " into place: " + ec.message());

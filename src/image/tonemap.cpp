@@ -1,5 +1,6 @@
 #include "image/tonemap.h"
 
+#include <OpenImageIO/filesystem.h>
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
@@ -8,6 +9,7 @@
 #include <stdexcept>
 
 #include "util/atomic_file.h"
+#include "util/checked_write.h"
 
 namespace smear::image {
 
@@ -55,9 +57,12 @@ void WritePngAtomic(const std::string& path, int width, int height,
     auto out = OIIO::ImageOutput::create("png");
     if (!out) throw std::runtime_error("OpenImageIO has no PNG writer: " + OIIO::geterror());
     const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
-    if (!out->open(file.temp_path(), spec) ||
+    // Encoded in memory and written with every call checked (util/checked_write.h).
+    OIIO::Filesystem::IOVecOutput encoded;
+    if (!out->set_ioproxy(&encoded) || !out->open(file.temp_path(), spec) ||
         !out->write_image(OIIO::TypeDesc::UINT8, rgb8.data()) || !out->close())
         throw std::runtime_error(fmt::format("cannot write {}: {}", path, out->geterror()));
+    WriteFileChecked(file.temp_path(), encoded.buffer());
     file.Commit();
 }
 
