@@ -448,6 +448,29 @@ TEST(Interrupts, ResumeContinuesAfterASignalMidFrameAndKeepsFinishedFrames) {
     }
 }
 
+TEST(Interrupts, ASecondSignalStopsAtOnceAndStillLeavesNoTemporary) {
+    // The first SIGINT asks for a stop at the next tile; the second removes
+    // the temporary and ends the process at once (util/atomic_file.h).
+    // Whichever ends it, the folder holds only the finished frame.
+    const TempDir dir("robust_two_signals");
+    dir.Write("scene.toml", TinyScene());
+    fs::create_directories(dir.path() / "out");
+    std::vector<std::string> args = {kSmear, "render", "scene.toml"};
+    args.insert(args.end(), kSlowRender.begin(), kSlowRender.end());
+    const pid_t pid = Start(args, dir.path(), dir.path() / "err.txt");
+    ASSERT_GT(pid, 0);
+    ASSERT_TRUE(WaitForFrameStart(dir.path() / "out", "f.0002"));
+    ::kill(pid, SIGINT);
+    ::kill(pid, SIGINT);
+    int status = 0;
+    ::waitpid(pid, &status, 0);
+    const bool by_signal = WIFSIGNALED(status) && WTERMSIG(status) == SIGINT;
+    const bool by_exit = WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT;
+    EXPECT_TRUE(by_signal || by_exit) << test::ReadFile(dir.path() / "err.txt");
+    EXPECT_EQ(Entries(dir.path() / "out"), std::vector<std::string>{"f.0001.exr"});
+    EXPECT_TRUE(AllFinite((dir.path() / "out/f.0001.exr").string()));
+}
+
 TEST(Interrupts, SigkillLeavesNothingUnderAFinalNameAndResumeCompletes) {
     // SIGKILL cannot be caught: the frame in progress stays a hidden
     // temporary, never a truncated f.0002.exr, and --resume renders it.
