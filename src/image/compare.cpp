@@ -294,23 +294,26 @@ CompareResult Compare(const Image& ref, const Image& test, const CompareOptions&
                             x, y, ch.name, kVarianceSuffix, var_ref, var_test);
                     continue;
                 }
-                const double var = var_ref + var_test;
                 const double tolerance =
                     kZeroVarianceAbsTolerance + kZeroVarianceRelTolerance * std::fabs(a);
-                if (var <= tolerance * tolerance) {
-                    // Spread below storage precision: the values must agree exactly
-                    // enough, and a z-score would only measure rounding.
+                // The storage precision is one more source of spread: adding
+                // it as variance lets a value whose samples all agreed in REF
+                // (variance 0) and nearly all in TEST (a tiny variance) be
+                // weighed against that precision instead of failing outright,
+                // while a noiseless value that moves by several tolerances
+                // still fails.
+                const double var_measured = var_ref + var_test;
+                const double z = (b - a) / std::sqrt(var_measured + tolerance * tolerance);
+                note_p(TwoSidedP(z), z, x, y, ch.name);
+                if (var_measured <= tolerance * tolerance) {
+                    // Too little noise for the mean test, which would only
+                    // measure rounding.
                     ++nt.zero_variance_values;
-                    const bool ok = d <= tolerance;
-                    if (!ok) ++nt.zero_variance_failures;
-                    note_p(ok ? 1.0 : 0.0, ok ? 0.0 : std::numeric_limits<double>::infinity(), x, y,
-                           ch.name);
+                    if (d > tolerance) ++nt.zero_variance_failures;
                     continue;
                 }
-                const double z = (b - a) / std::sqrt(var);
-                note_p(TwoSidedP(z), z, x, y, ch.name);
                 mean_sum_d[j] += b - a;
-                mean_sum_v[j] += var;
+                mean_sum_v[j] += var_measured;
             }
             if (pixel_warn) ++result.overall.warn_count;
             if (pixel_fail) ++result.overall.fail_count;
@@ -387,7 +390,7 @@ CompareResult Compare(const Image& ref, const Image& test, const CompareOptions&
             Status::Fail,
             fmt::format("noise-aware test: smallest p-value {:.3g} (z = {:.3g}) at {} is below "
                         "the Sidak level {:.3g} (alpha {:g} over {} tests); {} significant, {} "
-                        "zero-variance values differ",
+                        "zero-variance values differ by more than the storage precision",
                         nt.min_p, nt.z_at_min, where, nt.sidak_level, nt.alpha,
                         nt.pixel_tests + nt.mean_tests, nt.significant, nt.zero_variance_failures));
     }

@@ -34,10 +34,13 @@
 // Šidák level 1 - (1 - alpha)^(1 / tests). Pixels are assumed independent (box
 // reconstruction filter); a wide filter correlates neighbours and makes the
 // mean test too strict.
-// Zero variance (constant pixels, e.g. background): the value must match to
-// within kZeroVarianceAbsTolerance + kZeroVarianceRelTolerance * |ref|, and a
-// difference within that tolerance counts as z = 0 wherever the variance is
-// also tiny; zero-variance values do not enter the mean tests.
+// Storage precision: kZeroVarianceAbsTolerance + kZeroVarianceRelTolerance *
+// |ref| is added to every pixel's standard deviation in quadrature, so a
+// constant value (e.g. background) must agree to within a few tolerances,
+// and a value whose samples all agreed in REF but not quite all in TEST is
+// weighed against the precision rather than failed outright. Values whose
+// measured variance is below the tolerance squared do not enter the mean
+// tests (they would only measure rounding).
 // Channels without a REF variance channel: by default they are left out in
 // noise-aware mode (a render's A, Z, N, albedo... are noisy too but carry no
 // variance, so a threshold would fail them) and listed in

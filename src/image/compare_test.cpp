@@ -399,14 +399,24 @@ TEST(NoiseAware, TestVarianceFromSppWhenTestHasNoVarianceChannels) {
     EXPECT_EQ(assumed.status, Status::Fail);
 }
 
-TEST(NoiseAware, ZeroVarianceRequiresNearEquality) {
+TEST(NoiseAware, ZeroVarianceIsWeighedAgainstTheStoragePrecision) {
+    // 64 pixels of 0.5 with no noise: the tolerance is 1e-6 + 1e-3 * 0.5 =
+    // 5.01e-4, added to the variance, and the Sidak level of alpha 0.01 over
+    // 64 pixel tests is |z| > 3.78 (no mean test: every value is noiseless).
     const struct {
-        float delta;
+        float delta;          // added to TEST at (4, 4)
+        float test_variance;  // TEST's variance at (4, 4); REF's is 0
         Status expected;
+        std::int64_t beyond_precision;
     } cases[] = {
-        {0.0f, Status::Pass},
-        {0.0004f, Status::Pass},  // within 1e-6 + 1e-3 * 0.5 (half-float rounding)
-        {0.001f, Status::Fail},
+        {0.0f, 0.0f, Status::Pass, 0},
+        {0.0004f, 0.0f, Status::Pass, 0},  // z = 0.8: half-float rounding
+        {0.0015f, 0.0f, Status::Pass, 1},  // z = 3.0: within a few tolerances
+        {0.0025f, 0.0f, Status::Fail, 1},  // z = 5.0: a noiseless value moved
+        // REF's samples all agreed, TEST's nearly all (variance 1e-8, below
+        // the tolerance squared 2.5e-7): z = 0.001 / sqrt(2.6e-7) = 1.96.
+        {0.001f, 1e-8f, Status::Pass, 1},
+        {0.01f, 1e-8f, Status::Fail, 1},  // z = 19.6
     };
     for (const auto& c : cases) {
         Image ref = Constant(8, 8, {"R", "R.variance"}, 0.0f);
@@ -414,9 +424,11 @@ TEST(NoiseAware, ZeroVarianceRequiresNearEquality) {
             for (int x = 0; x < 8; ++x) At(ref, x, y, 0) = 0.5f;
         Image test = ref;
         At(test, 4, 4, 0) += c.delta;
+        At(test, 4, 4, 1) = c.test_variance;
         const CompareResult r = Compare(ref, test, Options());
         EXPECT_TRUE(r.noise.performed);
         EXPECT_EQ(r.noise.zero_variance_values, 64);
+        EXPECT_EQ(r.noise.zero_variance_failures, c.beyond_precision) << c.delta;
         EXPECT_EQ(r.status, c.expected) << c.delta;
     }
 }

@@ -133,15 +133,8 @@ shopt -u nullglob
 # (pixels are independent: smear's pixel filter is a box), as 32-bit float;
 # K = 1 keeps the pixels. Rows and columns beyond a multiple of K are left
 # out; OIIO's box filter at an integer ratio averages each block exactly.
-# The variance is floored at (1e-3 C)^2 + 1e-11, the storage precision
-# smear diff allows where there is no noise (kZeroVarianceRelTolerance). Where
-# REF and TEST together have less variance than that, smear diff does not
-# weigh the difference against the noise but fails any difference over the
-# precision outright: an edge pixel whose samples all saw the sky in REF and
-# one of 32 hit the ground in TEST fails at z = 1.2 (measured: 4 of 32
-# re-seeded renders of camera_move and rolling_shutter). With the floor those
-# values get the Z-test too; a true change of a noiseless value by more than
-# a few times the precision still fails it.
+# Noiseless values (a block that saw only sky) are left to smear diff, which
+# adds its storage precision to every variance (docs/diff.md).
 # One oiiotool run for everything: each start-up costs ~0.4 s of CPU.
 pool_images() {
   local commands=() block k
@@ -152,10 +145,9 @@ pool_images() {
         --resize:filter=box "{TOP.width//$k}x{TOP.height//$k}")
     fi
     commands+=(-i "$2" --ch "R,G,B" "${block[@]}"
-      --dup --dup --mul --mulc 1e-6 --addc 1e-11 --chnames "R.variance,G.variance,B.variance"
       -i "$2" --ch "R.variance,G.variance,B.variance" "${block[@]}"
       --mulc "$(awk -v k="$k" 'BEGIN { printf "%.17g", 1 / (k * k) }')"
-      --max --chappend -d float -o "$3")
+      --chappend -d float -o "$3")
     shift 3
   done
   [ ${#commands[@]} -eq 0 ] || oiiotool --nosoftwareattrib "${commands[@]}" >/dev/null
