@@ -12,8 +12,10 @@ namespace smear {
 // placeholder, more than one, or a malformed %d.
 void ValidateFramePattern(std::string_view pattern);
 
-// The file name for `frame`; negative frames keep their sign before the padding
-// ("-001" for #### and -1), as Blender does.
+// The file name for `frame`; a negative frame's sign goes before its padded
+// digits ("-0001" for #### and -1), so every frame of a shot has as many
+// digits and negative frames sort together. (Blender counts the sign in the
+// width and writes "-001".)
 std::string ExpandFramePattern(std::string_view pattern, int frame);
 
 }  // namespace smear
