@@ -23,6 +23,20 @@ constexpr int kChecksPerInterval = 16;
 // maximum under the tolerance with a factor 4 to spare.
 constexpr double kAcceptFraction = 1.0 - 1.0 / 64.0;
 
+// Embree slerps between neighbouring steps the short way, deciding which way
+// that is from the sign of their float dot product. Steps half a turn apart
+// have a dot product near 0, where that sign is rounding noise, so the
+// direction Embree takes need not be the one checked here. Steps must be
+// less than 175 degrees apart: |cos(half angle)| above cos(87.5 degrees).
+constexpr double kMinStepHalfAngleCosine = 0.04361938736533600;  // cos(87.5 deg)
+
+bool StepsTooFarApartToSlerpSafely(const std::vector<Transform>& steps) {
+    for (std::size_t i = 0; i + 1 < steps.size(); ++i)
+        if (std::fabs(glm::dot(steps[i].rotation, steps[i + 1].rotation)) < kMinStepHalfAngleCosine)
+            return true;
+    return false;
+}
+
 void CheckInterval(double t0, double t1) {
     if (!std::isfinite(t0) || !std::isfinite(t1) || t1 < t0) {
         throw AnimError("resampling interval [" + std::to_string(t0) + ", " + std::to_string(t1) +
@@ -124,6 +138,7 @@ AdaptiveResampling ResampleWithinTolerance(const TransformAt& motion, double t0,
     const double accept = tolerance * kAcceptFraction;
     for (int count = min_steps; count < max_steps; ++count) {
         std::vector<Transform> steps = ResampleUniform(motion, t0, t1, count);
+        if (StepsTooFarApartToSlerpSafely(steps)) continue;
         const double deviation = MeasureDeviation(motion, t0, t1, steps, corners, accept);
         if (deviation <= accept) return {std::move(steps), deviation};
     }

@@ -253,6 +253,41 @@ TEST(ResampleWithinTolerance, SpinsOfHalfATurnOrMoreNeedMoreThanTwoSteps) {
     }
 }
 
+TEST(ResampleWithinTolerance, NeighbouringStepsAreNeverNearlyHalfATurnApart) {
+    // At half a turn between steps the slerp direction is decided by the
+    // rounding of a dot product near 0 (Embree's in float), so whichever way
+    // the check here went, Embree may go the other. A uniform 360 degree spin
+    // used to get 3 steps exactly 180 degrees apart.
+    const struct {
+        double half_size;  // of the cube bounds
+        double tolerance;
+    } setups[] = {
+        {1.0, 1e-2},  // the steps must follow the spin
+        {1e-3, 1.0},  // any step count passes the deviation check
+    };
+    for (const auto& setup : setups) {
+        const Bounds3 bounds{glm::dvec3(-setup.half_size), glm::dvec3(setup.half_size)};
+        for (const double degrees : {180.0, 360.0, 540.0, 720.0}) {
+            const TransformAt spin = [&](double t) {
+                return Transform{{0, 0, 0},
+                                 QuatFromAxisAngle({0, 1, 0}, glm::radians(degrees) * t)};
+            };
+            const AdaptiveResampling r =
+                ResampleWithinTolerance(spin, 0.0, 1.0, bounds, setup.tolerance);
+            EXPECT_LE(IndependentDeviation(spin, 0.0, 1.0, r.steps, bounds), setup.tolerance)
+                << degrees;
+            for (std::size_t i = 0; i + 1 < r.steps.size(); ++i) {
+                // The angle of the rotation from one step to the next.
+                const double cos_half =
+                    std::fabs(glm::dot(r.steps[i].rotation, r.steps[i + 1].rotation));
+                EXPECT_LT(glm::degrees(2.0 * std::acos(std::min(1.0, cos_half))), 175.0)
+                    << degrees << " degrees, tolerance " << setup.tolerance << ", steps " << i
+                    << " and " << i + 1 << " of " << r.steps.size();
+            }
+        }
+    }
+}
+
 TEST(ResampleWithinTolerance, FallsBackToMaxStepsAndReportsDeviation) {
     const TransformAt circle = [](double t) {
         return Transform{{std::cos(6 * t), 0, std::sin(6 * t)}};
