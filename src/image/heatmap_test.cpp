@@ -2,6 +2,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
@@ -28,7 +29,8 @@ TEST(Inferno, EndpointsAreMatplotlibsAndLuminanceRises) {
 }
 
 TEST(Heatmap, PngHasTheDocumentedSizeAndColours) {
-    const auto path = std::filesystem::temp_directory_path() / "smear_heatmap_test.png";
+    const auto path = std::filesystem::temp_directory_path() /
+                      ("smear_heatmap_test_" + std::to_string(::getpid()) + ".png");
     constexpr int W = 40, H = 30;
     std::vector<float> errors(W * H, 0.0f);
     errors[0] = 2.0f;           // the maximum: top of the scale

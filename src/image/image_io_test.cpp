@@ -1,6 +1,7 @@
 #include "image/image_io.h"
 
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -14,8 +15,9 @@ namespace fs = std::filesystem;
 // A fresh directory per test so parallel ctest runs never share files.
 fs::path TempDir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    fs::path dir = fs::temp_directory_path() /
-                   (std::string("smear_image_io_") + info->test_suite_name() + "_" + info->name());
+    fs::path dir =
+        fs::temp_directory_path() / (std::string("smear_image_io_") + info->test_suite_name() +
+                                     "_" + info->name() + "_" + std::to_string(::getpid()));
     fs::remove_all(dir);
     fs::create_directories(dir);
     return dir;

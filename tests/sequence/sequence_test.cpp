@@ -414,10 +414,14 @@ TEST_F(Sequence, StatsDescribeEveryFrameAndAddUpToTheTotals) {
 // pixel, 4 MB) add up to far more than the 5% allowed over 48 frames.
 TEST_F(Sequence, PeakMemoryAfterFrameFiftyIsWithinFivePercentOfFrameTwo) {
     const std::string demo = std::string(SMEAR_SOURCE_DIR) + "/scenes/demo.toml";
+    // Under AddressSanitizer (scripts/test_asan.sh) freed memory waits in a
+    // quarantine of up to 256 MB, which would read as growth; without it the
+    // check means the same there as in the release build.
     const RunResult r =
-        RunSmearWith("", "render " + Quote(demo) +
-                             " --quiet --frames 1-50 --spp 1 --resolution 320x180 --out "
-                             "out/demo.####.exr --stats rss.json");
+        RunSmearWith("ASAN_OPTIONS=\"${ASAN_OPTIONS}:quarantine_size_mb=0\"",
+                     "render " + Quote(demo) +
+                         " --quiet --frames 1-50 --spp 1 --resolution 320x180 --out "
+                         "out/demo.####.exr --stats rss.json");
     ASSERT_EQ(r.exit_code, 0) << r.err;
     const json stats = Stats("rss.json");
     ASSERT_EQ(stats["frames"].size(), 50u);
