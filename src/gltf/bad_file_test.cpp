@@ -223,6 +223,57 @@ const JsonCase kJsonCases[] = {
      "increase and stay below count 3"},
     {"default scene that does not exist", [](GltfBuilder& b) { b.doc()["scene"] = 3; },
      "scene 3 does not exist"},
+    // Found by fuzz/gltf_fuzzer.cpp (fuzz/regressions/gltf/ has the inputs).
+    {"NaN position",
+     [](GltfBuilder& b) {
+         const json& view = b.doc()["bufferViews"][0];
+         const float nan = std::numeric_limits<float>::quiet_NaN();
+         std::memcpy(b.bin().data() + view["byteOffset"].get<size_t>() + 16, &nan, 4);
+     },
+     "accessor 0 (POSITION of mesh 0 primitive 0): element 1 is not finite"},
+    {"infinite normal",
+     [](GltfBuilder& b) {
+         const float inf = std::numeric_limits<float>::infinity();
+         b.doc()["meshes"][0]["primitives"][0]["attributes"]["NORMAL"] =
+             b.AddFloats({0, 0, 1, 0, 0, 1, 0, inf, 1}, "VEC3");
+     },
+     "accessor 4 (NORMAL of mesh 0 primitive 0): element 2 is not finite"},
+    {"cubic-spline rotation key of zero length",
+     [](GltfBuilder& b) {
+         // Tangents 0; key values: identity, zero, a quarter turn about z.
+         std::vector<float> keys(36, 0.0f);
+         keys[4 + 3] = 1.0f;
+         keys[28 + 2] = 0.7071068f;
+         keys[28 + 3] = 0.7071068f;
+         b.doc()["animations"][0]["samplers"][0]["output"] = b.AddFloats(keys, "VEC4");
+         b.doc()["animations"][0]["samplers"][0]["interpolation"] = "CUBICSPLINE";
+     },
+     "accessor 4 (output of animation 0 \"spin\" channel 0 rotation of node 0 \"tri\", sampler "
+     "0): key 1: rotation quaternion (w, x, y, z) = (0, 0, 0, 0) has zero length"},
+    {"point light whose power overflows",
+     [](GltfBuilder& b) {
+         b.doc()["extensions"] = {
+             {"KHR_lights_punctual", {{"lights", {{{"type", "point"}, {"intensity", 1e308}}}}}}};
+         b.doc()["nodes"][0]["extensions"] = {{"KHR_lights_punctual", {{"light", 0}}}};
+     },
+     "light 0 on node 0 \"tri\": intensity 1e+308 candela is inf W in all, beyond double range"},
+    {"translation beyond 1e100 under its parent's scale",
+     [](GltfBuilder& b) {
+         b.doc()["nodes"][0]["translation"] = {1e95, 0, 0};
+         const int parent =
+             b.AddNode({{"name", "big"}, {"scale", {1e10, 1, 1}}, {"children", {0}}});
+         b.doc()["scenes"][0]["nodes"] = {parent};
+     },
+     "node 0 \"tri\": its translations and scales, composed with its parents', reach 1e+105 in "
+     "world space, beyond 1e+100"},
+    {"glass of negative ior",
+     [](GltfBuilder& b) {
+         b.doc()["materials"] = {{{"extensions",
+                                   {{"KHR_materials_transmission", {{"transmissionFactor", 1.0}}},
+                                    {"KHR_materials_ior", {{"ior", -1.0}}}}}}};
+         b.doc()["meshes"][0]["primitives"][0]["material"] = 0;
+     },
+     "material 0 \"material0\": KHR_materials_ior ior -1 must be finite and > 0"},
 };
 
 TEST(BadFiles, JsonFilesTable) {
@@ -309,6 +360,62 @@ TEST(BadFiles, NotGltfAtAll) {
         FAIL() << "a missing file must not import";
     } catch (const DiagnosticError& e) {
         EXPECT_STREQ(e.what(), "absent.gltf: error: cannot open the glTF file");
+    }
+}
+
+// Extreme values a file may hold that still import: each row changes the
+// valid file, and what it imports must be finite. Found by
+// fuzz/gltf_fuzzer.cpp (fuzz/regressions/gltf/ has the inputs).
+struct AcceptedCase {
+    const char* name;
+    std::function<void(GltfBuilder&)> change;
+    std::function<void(const Import&)> check;
+};
+
+void SetPositions(GltfBuilder& b, std::vector<float> positions) {
+    const json& view = b.doc()["bufferViews"][0];
+    std::memcpy(b.bin().data() + view["byteOffset"].get<size_t>(), positions.data(),
+                4 * positions.size());
+}
+
+const AcceptedCase kAcceptedCases[] = {
+    {"flat normals of a triangle near the float maximum",
+     [](GltfBuilder& b) {
+         // The edges' cross product, 3.6e77, overflows a float: Inf / Inf was NaN.
+         SetPositions(b, {-3e38f, -3e38f, 0, 3e38f, -3e38f, 0, -3e38f, 3e38f, 0});
+         // A second primitive with normals gives the first flat ones.
+         b.doc()["meshes"][0]["primitives"].push_back(
+             {{"attributes",
+               {{"POSITION", 0}, {"NORMAL", b.AddFloats({0, 0, 1, 0, 0, 1, 0, 0, 1}, "VEC3")}}}});
+     },
+     [](const Import& i) {
+         ASSERT_EQ(i.meshes.size(), 1u);
+         ASSERT_GE(i.meshes[0].normals.size(), 3u);
+         for (size_t v = 0; v < 3; ++v)
+             EXPECT_EQ(i.meshes[0].normals[v], glm::vec3(0, 0, 1)) << "vertex " << v;
+     }},
+    {"a renamed node taking an earlier node's name",
+     [](GltfBuilder& b) {
+         b.AddNode({{"name", "tri#2"}});
+         b.AddNode({{"name", "tri"}});  // node 2: renamed "tri#2", which node 1 has
+     },
+     [](const Import& i) {
+         ASSERT_EQ(i.objects.size(), 3u);
+         EXPECT_EQ(i.objects[0].name, "tri");
+         EXPECT_EQ(i.objects[1].name, "tri#2");
+         EXPECT_EQ(i.objects[2].name, "tri#2#2");
+     }},
+};
+
+TEST(BadFiles, ExtremeValuesThatImportStayFinite) {
+    for (const AcceptedCase& c : kAcceptedCases) {
+        SCOPED_TRACE(c.name);
+        GltfBuilder b = Valid();
+        c.change(b);
+        const std::string text = b.Gltf();
+        const std::vector<uint8_t> glb = b.Glb();
+        for (const std::vector<uint8_t>& bytes : {Bytes(text), glb})
+            c.check(ImportGltfFromMemory(bytes, "file.gltf", "/nonexistent"));
     }
 }
 

@@ -73,6 +73,11 @@ constexpr double kPunctualLightRadius = 0.01;
 // decompose back to within ~1e-7; 1e-5 leaves room for rounding in exporters.
 constexpr double kShearTolerance = 1e-5;
 
+// The largest translation or scale a node may reach in world space (its own
+// composed with its ancestors'), the limit anim::Track puts on key values:
+// squares and products of what the renderer computes from it stay finite.
+constexpr double kMaxWorldReach = 1e100;
+
 std::string Quoted(const std::string& name) {
     return "\"" + name + "\"";
 }
@@ -104,6 +109,16 @@ double SrgbToLinear(double c) {
 
 bool IsFinite(const glm::dvec3& v) {
     return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+// A float attribute can hold NaN or Inf; Embree and the shading would take
+// it as a vertex, so the file is rejected at the first such element.
+void CheckFiniteElements(const AccessorValues& a, int accessor, const std::string& what) {
+    for (size_t e = 0; e < a.count; ++e)
+        for (int c = 0; c < a.components; ++c)
+            if (!std::isfinite(a.at(e, c)))
+                throw ImportError(
+                    fmt::format("{}: element {} is not finite", AccessorName(accessor, what), e));
 }
 
 // ---------------------------------------------------------------------------
@@ -154,6 +169,32 @@ void CheckGlb(std::span<const unsigned char> bytes) {
 }
 
 // ---------------------------------------------------------------------------
+
+// The largest |value| a sampler takes at any time: Step and Linear stay
+// between key values; a cubic Hermite segment's value basis functions sum to
+// 1 and its tangent ones are at most 4/27 (bounded by 1 here) times t_d.
+template <typename Norm, typename T>
+double SamplerReach(const anim::KeySampler<T>& s, Norm norm) {
+    double reach = 0.0;
+    for (const T& v : s.values) reach = std::max(reach, norm(v));
+    if (s.interpolation != anim::SamplerInterpolation::CubicSpline) return reach;
+    double tangents = 0.0;
+    for (size_t k = 0; k + 1 < s.times.size(); ++k)
+        tangents = std::max(tangents, (s.times[k + 1] - s.times[k]) *
+                                          (norm(s.out_tangents[k]) + norm(s.in_tangents[k + 1])));
+    return reach + tangents;
+}
+
+// How far a node's own translation (length) and scale (largest component)
+// reach over all time.
+std::pair<double, double> LocalReach(const anim::TrsChannels& c) {
+    const auto length = [](const glm::dvec3& v) { return glm::length(v); };
+    const auto largest = [](const glm::dvec3& v) {
+        return std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)});
+    };
+    return {c.translation() ? SamplerReach(*c.translation(), length) : length(c.rest().translation),
+            c.scale() ? SamplerReach(*c.scale(), largest) : largest(c.rest().scale)};
+}
 
 struct NodeChannels {
     std::optional<anim::Vec3Sampler> translation;
@@ -382,6 +423,13 @@ private:
         }
         try {
             anim::ValidateSampler(out);
+            // ValidateSampler leaves cubic-spline rotations unnormalised, but
+            // sampling at or beyond a key normalises its value, so a zero one
+            // would throw on every render of that time.
+            if constexpr (is_rotation)
+                if (cubic)
+                    for (size_t k = 0; k < out.values.size(); ++k)
+                        anim::NormalizeOrThrow(out.values[k], static_cast<int>(k));
         } catch (const anim::AnimError& e) {
             throw ImportError(
                 fmt::format("{}: {}", AccessorName(sampler.output, output_what), e.what()));
@@ -513,15 +561,20 @@ private:
     }
 
     void MakeObjects() {
-        std::map<std::string, int> used;  // name -> first node
-        std::map<std::string, std::vector<int>> repeated;
+        std::map<std::string, int> used;                           // name -> first node
+        std::map<std::string, std::vector<std::string>> repeated;  // name -> renamed
+        // By object: how far its world translation and scale can reach.
+        std::vector<std::pair<double, double>> reach;
         for (int node : order_) {
             const tinygltf::Node& n = model_.nodes[static_cast<size_t>(node)];
             std::string name = n.name.empty() ? fmt::format("node{}", node) : n.name;
             // "camera" is how `smear sample --object camera` names the camera.
             if (name == "camera" || used.count(name)) {
-                repeated[name].push_back(node);
-                name = fmt::format("{}#{}", name, node);
+                std::string renamed = fmt::format("{}#{}", name, node);
+                // An earlier node may already be named "a#2" itself.
+                while (used.count(renamed)) renamed += fmt::format("#{}", node);
+                repeated[name].push_back(renamed);
+                name = std::move(renamed);
             }
             used.emplace(name, node);
             scene::Object object;
@@ -539,14 +592,27 @@ private:
             } catch (const anim::AnimError& e) {
                 throw ImportError(fmt::format("{}: {}", NodeText(node), e.what()));
             }
+            // |R (S t)| <= max|s| |t| and scales multiply, so these bound the
+            // world transform at every time; past the limit Compose overflows.
+            const auto [translation, scale] = LocalReach(*object.channels);
+            const auto [parent_translation, parent_scale] =
+                object.parent >= 0 ? reach[static_cast<size_t>(object.parent)]
+                                   : std::pair{0.0, 1.0};
+            const double world_translation = parent_translation + parent_scale * translation;
+            const double world_scale = parent_scale * scale;
+            if (!(world_translation <= kMaxWorldReach && world_scale <= kMaxWorldReach))
+                throw ImportError(fmt::format(
+                    "{}: its translations and scales, composed with its parents', reach {:.3g} "
+                    "in world space, beyond {:.0e}",
+                    NodeText(node), std::max(world_translation, world_scale), kMaxWorldReach));
+            reach.emplace_back(world_translation, world_scale);
             object_of_node_[static_cast<size_t>(node)] = static_cast<int>(out_.objects.size());
             out_.objects.push_back(std::move(object));
             out_.object_nodes.push_back(node);
         }
-        for (const auto& [name, nodes] : repeated) {
+        for (const auto& [name, renamed] : repeated) {
             std::string list;
-            for (int node : nodes)
-                list += fmt::format("{}{}#{}", list.empty() ? "" : ", ", name, node);
+            for (const std::string& r : renamed) list += (list.empty() ? "" : ", ") + r;
             Warn(fmt::format(
                 "node name {} {}; renamed {}", Quoted(name),
                 name == "camera" ? "is reserved for the camera" : "is used more than once", list));
@@ -632,6 +698,7 @@ private:
             }
             const AccessorValues positions = ReadAccessor(model_, p.attributes.at("POSITION"),
                                                           kPositionRule, "POSITION of " + where);
+            CheckFiniteElements(positions, p.attributes.at("POSITION"), "POSITION of " + where);
             const size_t vertices = positions.count;
             const auto same_count = [&](const AccessorValues& a, int accessor, const char* what) {
                 if (a.count != vertices)
@@ -645,11 +712,13 @@ private:
                 normals = ReadAccessor(model_, p.attributes.at("NORMAL"), kNormalRule,
                                        "NORMAL of " + where);
                 same_count(*normals, p.attributes.at("NORMAL"), "NORMAL");
+                CheckFiniteElements(*normals, p.attributes.at("NORMAL"), "NORMAL of " + where);
             }
             if (has(p, "TEXCOORD_0")) {
                 uvs = ReadAccessor(model_, p.attributes.at("TEXCOORD_0"), kUvRule,
                                    "TEXCOORD_0 of " + where);
                 same_count(*uvs, p.attributes.at("TEXCOORD_0"), "TEXCOORD_0");
+                CheckFiniteElements(*uvs, p.attributes.at("TEXCOORD_0"), "TEXCOORD_0 of " + where);
             }
             std::vector<uint32_t> corners;
             if (p.indices >= 0) {
@@ -691,10 +760,12 @@ private:
                 // primitives have normals needs them per vertex, so these
                 // triangles get their own vertices.
                 for (const auto& t : triangles) {
-                    const glm::vec3 a = position(t[0]), b = position(t[1]), c = position(t[2]);
-                    glm::vec3 n = glm::cross(b - a, c - a);
-                    const float length = glm::length(n);
-                    n = length > 0.0f ? n / length : glm::vec3(0.0f);
+                    // In double: a float cross product of positions near the
+                    // float maximum overflows, and Inf / Inf is a NaN normal.
+                    const glm::dvec3 a(position(t[0])), b(position(t[1])), c(position(t[2]));
+                    const glm::dvec3 cross = glm::cross(b - a, c - a);
+                    const double length = glm::length(cross);
+                    const glm::vec3 n = length > 0.0 ? glm::vec3(cross / length) : glm::vec3(0.0f);
                     for (uint32_t v : t) {
                         mesh.indices.push_back(static_cast<uint32_t>(mesh.positions.size()));
                         mesh.positions.push_back(position(v));
@@ -862,6 +933,10 @@ private:
             m.type = scene::Material::Type::Glass;
             m.color = base;
             m.ior = NumberOr(Extension(gm.extensions, "KHR_materials_ior"), "ior", 1.5);
+            // What the renderer's glass divides by (render/bsdf.cpp).
+            if (!(m.ior > 0.0) || !std::isfinite(m.ior))
+                throw ImportError(fmt::format("{}: KHR_materials_ior ior {} must be finite and > 0",
+                                              text, m.ior));
         } else if (metallic >= 0.5) {
             m.type = scene::Material::Type::Metal;
             m.color = base;
@@ -969,6 +1044,10 @@ private:
                 // Intensity is in candela (lm/sr), read as W/sr: an isotropic
                 // source of intensity I emits 4 pi I in total.
                 light.power = 4.0 * M_PI * l.intensity;
+                if (!std::isfinite(light.power))
+                    throw ImportError(
+                        fmt::format("{}: intensity {} candela is {} W in all, beyond double range",
+                                    text, l.intensity, light.power));
             } else {
                 Warn(fmt::format("{} has unknown type {}; ignored", text, Quoted(l.type)));
                 continue;
