@@ -21,7 +21,7 @@ cd "$(dirname "$0")/.."
 seconds="${1:-60}"
 shift || true
 targets=("$@")
-[ ${#targets[@]} -gt 0 ] || targets=(scene_loader obj track)
+[ ${#targets[@]} -gt 0 ] || targets=(scene_loader obj track gltf)
 
 build=build/fuzz
 if [ ! -f "$build/build.ninja" ]; then

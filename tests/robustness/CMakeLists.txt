@@ -14,7 +14,7 @@ add_dependencies(robustness_test smear)
 # rest of clang's builtin headers never shadow gcc's.
 file(GLOB SMEAR_FUZZED_DATA_PROVIDER
   /usr/lib/llvm-*/lib/clang/*/include/fuzzer/FuzzedDataProvider.h)
-set(SMEAR_FUZZ_TARGETS scene_loader obj)
+set(SMEAR_FUZZ_TARGETS scene_loader obj gltf)
 if(SMEAR_FUZZED_DATA_PROVIDER)
   list(GET SMEAR_FUZZED_DATA_PROVIDER 0 SMEAR_FUZZED_DATA_PROVIDER)
   configure_file(${SMEAR_FUZZED_DATA_PROVIDER}
@@ -26,8 +26,8 @@ endif()
 foreach(target ${SMEAR_FUZZ_TARGETS})
   add_executable(fuzz_replay_${target} fuzz_replay_main.cpp
     ${PROJECT_SOURCE_DIR}/fuzz/${target}_fuzzer.cpp)
-  target_link_libraries(fuzz_replay_${target} PRIVATE smear_scene smear_anim smear_util fmt::fmt
-    smear_warnings)
+  target_link_libraries(fuzz_replay_${target} PRIVATE smear_scene smear_gltf smear_anim smear_util
+    fmt::fmt smear_warnings)
   target_include_directories(fuzz_replay_${target} PRIVATE ${PROJECT_SOURCE_DIR})
   target_include_directories(fuzz_replay_${target} SYSTEM PRIVATE
     ${CMAKE_CURRENT_BINARY_DIR}/include)
