@@ -257,6 +257,11 @@ const JsonCase kJsonCases[] = {
          b.doc()["nodes"][0]["extensions"] = {{"KHR_lights_punctual", {{"light", 0}}}};
      },
      "light 0 on node 0 \"tri\": intensity 1e+308 candela is inf W in all, beyond double range"},
+    {"light index beyond int",
+     [](GltfBuilder& b) {
+         b.doc()["nodes"][0]["extensions"] = {{"KHR_lights_punctual", {{"light", 4.4e25}}}};
+     },
+     "node 0 \"tri\": light 4.4e+25 does not exist (the file has 0)"},
     {"translation beyond 1e100 under its parent's scale",
      [](GltfBuilder& b) {
          b.doc()["nodes"][0]["translation"] = {1e95, 0, 0};

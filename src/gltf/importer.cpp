@@ -1004,10 +1004,14 @@ private:
             if (!light_index || !light_index->IsNumber())
                 throw ImportError(
                     fmt::format("{}: KHR_lights_punctual without a light index", NodeText(node)));
-            const int index = light_index->GetNumberAsInt();
-            if (index < 0 || static_cast<size_t>(index) >= model_.lights.size())
+            // Not GetNumberAsInt: it casts a real such as 4e25 to int, which is
+            // undefined behaviour.
+            const double number = light_index->GetNumberAsDouble();
+            if (!(number >= 0.0 && number < static_cast<double>(model_.lights.size())) ||
+                number != std::floor(number))
                 throw ImportError(fmt::format("{}: light {} does not exist (the file has {})",
-                                              NodeText(node), index, model_.lights.size()));
+                                              NodeText(node), number, model_.lights.size()));
+            const int index = static_cast<int>(number);
             const tinygltf::Light& l = model_.lights[static_cast<size_t>(index)];
             const std::string text = fmt::format("light {} on {}", index, NodeText(node));
             scene::Light light;
