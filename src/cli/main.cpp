@@ -1,13 +1,16 @@
 // smear: render keyframed meshes into motion-blurred OpenEXR sequences.
 
+// The header alone: smear loads OpenImageIO only for non-EXR files
+// (image/oiio_plugin.h), so --version reports the version it was built with.
+#include <OpenImageIO/oiioversion.h>
 #include <embree3/rtcore.h>
 #include <fmt/format.h>
 
-#include <OpenImageIO/imageio.h>
 #include <algorithm>
 #include <csignal>
 #include <cstdio>
 #include <exception>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -29,19 +32,19 @@ std::vector<std::pair<int, AddCommand>>& Registry() {
 int g_exit_code = 0;
 
 std::string VersionText() {
-    return fmt::format("smear {}\n  Embree {}\n  OpenImageIO {}", SMEAR_VERSION, RTC_VERSION_STRING,
-                       OIIO::openimageio_version() / 10000 == 0
-                           ? std::string(OIIO_VERSION_STRING)
-                           : fmt::format("{}.{}.{}", OIIO::openimageio_version() / 10000,
-                                         OIIO::openimageio_version() / 100 % 100,
-                                         OIIO::openimageio_version() % 100));
+    return fmt::format("smear {}\n  Embree {}\n  OpenImageIO {} (plugin, loaded for non-EXR images)",
+                       SMEAR_VERSION, RTC_VERSION_STRING, OIIO_VERSION_STRING);
 }
 
 }  // namespace
 
-CommandRegistrar::CommandRegistrar(int order, AddCommand add) { Registry().emplace_back(order, add); }
+CommandRegistrar::CommandRegistrar(int order, AddCommand add) {
+    Registry().emplace_back(order, add);
+}
 
-void SetExitCode(int code) { g_exit_code = code; }
+void SetExitCode(int code) {
+    g_exit_code = code;
+}
 
 }  // namespace smear::cli
 
@@ -56,7 +59,8 @@ int main(int argc, char** argv) {
         "smear renders scene files of keyframed meshes into motion-blurred OpenEXR image "
         "sequences.\nRun `smear COMMAND --help` for a command's options.",
         "smear"};
-    app.set_version_flag("--version", VersionText(), "Print smear's version and the Embree and OpenImageIO versions it uses");
+    app.set_version_flag("--version", VersionText(),
+                         "Print smear's version and the Embree and OpenImageIO versions it uses");
     app.require_subcommand(1);
     app.fallthrough(false);
 
@@ -68,7 +72,13 @@ int main(int argc, char** argv) {
     try {
         app.parse(argc, argv);
     } catch (const CLI::ParseError& e) {
-        return app.exit(e);
+        // --help and --version are "errors" to CLI11 that exit 0. A real
+        // usage error exits like every other error (1), not with CLI11's own
+        // codes (105-109), except in `smear diff`, whose 1 means "warn": a
+        // script accepting warnings must not accept a mistyped option.
+        const int cli11_code = app.exit(e);
+        if (cli11_code == 0) return 0;
+        return argc > 1 && std::string_view(argv[1]) == "diff" ? 4 : 1;
     } catch (const smear::DiagnosticError& e) {
         for (const auto& d : e.diagnostics()) std::fprintf(stderr, "%s\n", d.ToString().c_str());
         return 1;

@@ -119,6 +119,11 @@ TEST_F(DiffCli, ExitCodesFollowIdiff) {
         {ref + " " + missing, 4},
         {missing + " " + ref, 4},
         {ref + " " + dir_.string(), 4},
+        // Usage errors are errors, never 1 (warn): a mistyped option or value.
+        {ref + " " + same + " --wran 1e-4", 4},
+        {ref + " " + same + " --warn lots", 4},
+        {ref, 4},
+        {ref + " " + same + " --help", 0},
     };
     for (const auto& c : cases) {
         const RunResult run = Smear(c.args);

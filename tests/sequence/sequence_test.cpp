@@ -159,7 +159,7 @@ TEST_F(Sequence, BadRangesAndPatternsFailBeforeWritingAnything) {
         {"--resolution 0x5", "--resolution"},
         {"--tone punchy", "tone curve"},
         {"--shading toon", "--shading"},
-        {"--frame 1 --frames 1-2", "excludes", 108},  // CLI11's ExcludesError
+        {"--frame 1 --frames 1-2", "excludes"},  // a CLI11 usage error: exit 1 too
     };
     for (const Case& c : cases) {
         const RunResult r = Render(c.args);
