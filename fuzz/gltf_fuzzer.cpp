@@ -39,6 +39,11 @@ using namespace smear;
 using fuzz::Fail;
 using fuzz::IsFinite;
 
+// A small triangle limit: a few bytes of JSON can declare millions of zero
+// vertices, legal up to the scene's --max-triangles but slow under ASan; the
+// fuzzer checks that the limit holds, not how fast a large import is.
+constexpr int64_t kMaxTriangles = 1 << 16;
+
 constexpr const char* kDisplayPath = "fuzz.glb";
 constexpr const char* kBaseDir = "/nonexistent";
 
@@ -297,6 +302,7 @@ void CheckImport(const gltf::Import& imported) {
 void CheckAnimationOnlyImport(std::span<const unsigned char> bytes, const gltf::Import& full) {
     gltf::ImportOptions options;
     options.load_meshes = false;
+    options.max_triangles = kMaxTriangles;
     std::optional<gltf::Import> animation_only;
     try {
         animation_only = gltf::ImportGltfFromMemory(bytes, kDisplayPath, kBaseDir, options);
@@ -322,8 +328,10 @@ void CheckAnimationOnlyImport(std::span<const unsigned char> bytes, const gltf::
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     const std::span<const unsigned char> bytes(data, size);
     std::optional<gltf::Import> imported;
+    gltf::ImportOptions options;
+    options.max_triangles = kMaxTriangles;
     try {
-        imported = gltf::ImportGltfFromMemory(bytes, kDisplayPath, kBaseDir);
+        imported = gltf::ImportGltfFromMemory(bytes, kDisplayPath, kBaseDir, options);
     } catch (const DiagnosticError& e) {
         CheckDiagnostics(e);
         return 0;

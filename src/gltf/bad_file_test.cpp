@@ -368,6 +368,49 @@ TEST(BadFiles, NotGltfAtAll) {
     }
 }
 
+// The triangle limit (ImportOptions::max_triangles, the scene's
+// --max-triangles), checked per primitive before its vertices are copied: a
+// glTF fuzz input of 461 bytes declared 8 primitives of 4194304 zero vertices
+// and took 32 s and 850 MB to import.
+TEST(BadFiles, TriangleLimitTable) {
+    struct Row {
+        const char* name;
+        std::function<void(GltfBuilder&)> change;
+        const char* expected;
+    };
+    const Row rows[] = {
+        {"a second primitive past one triangle",
+         [](GltfBuilder& b) {
+             b.doc()["meshes"][0]["primitives"].push_back(b.doc()["meshes"][0]["primitives"][0]);
+         },
+         "file.gltf: error: mesh 0 primitive 1: the file's triangle count is 2 triangles, over the "
+         "limit of 1 triangles (raise it with --max-triangles)"},
+        {"a hundred zero vertices for one triangle",
+         [](GltfBuilder& b) {
+             b.doc()["accessors"].push_back(
+                 {{"componentType", testing::kFloat}, {"count", 100}, {"type", "VEC3"}});
+             b.doc()["meshes"][0]["primitives"][0]["attributes"]["POSITION"] = 4;
+         },
+         "file.gltf: error: mesh 0 primitive 0: the file's vertex count (3 per triangle allowed) "
+         "is "
+         "100 vertices, over the limit of 3 vertices (raise it with --max-triangles)"},
+    };
+    ImportOptions options;
+    options.max_triangles = 1;
+    EXPECT_NO_THROW(
+        ImportGltfFromMemory(Bytes(Valid().Gltf()), "file.gltf", "/nonexistent", options));
+    for (const Row& r : rows) {
+        GltfBuilder b = Valid();
+        r.change(b);
+        try {
+            ImportGltfFromMemory(Bytes(b.Gltf()), "file.gltf", "/nonexistent", options);
+            ADD_FAILURE() << r.name << ": imported";
+        } catch (const DiagnosticError& e) {
+            EXPECT_EQ(std::string(e.what()), r.expected) << r.name;
+        }
+    }
+}
+
 // Extreme values a file may hold that still import: each row changes the
 // valid file, and what it imports must be finite. Found by
 // fuzz/gltf_fuzzer.cpp (fuzz/regressions/gltf/ has the inputs).

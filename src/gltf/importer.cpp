@@ -236,6 +236,7 @@ private:
     std::vector<std::string> weight_channels_;
     std::map<int, int> mesh_of_gltf_mesh_;
     std::map<int, scene::Material> materials_;
+    int64_t triangles_ = 0, vertices_ = 0;  // over the meshes built so far
 
     void Warn(std::string message) {
         out_.warnings.push_back({Severity::Warning, {display_path_, 0, 0}, std::move(message)});
@@ -740,6 +741,17 @@ private:
             }
             const std::vector<std::array<uint32_t, 3>> triangles =
                 Triangles(p.mode, corners, where);
+            const bool flat = mesh_normals && !normals;  // three vertices per triangle
+            triangles_ += static_cast<int64_t>(triangles.size());
+            vertices_ += static_cast<int64_t>(flat ? 3 * triangles.size() : vertices);
+            if (triangles_ > options_.max_triangles)
+                throw ImportError(LimitMessage(fmt::format("{}: the file's triangle count", where),
+                                               triangles_, options_.max_triangles, "triangles",
+                                               limit_flags::kTriangles));
+            if (vertices_ > 3 * options_.max_triangles)
+                throw ImportError(LimitMessage(
+                    fmt::format("{}: the file's vertex count (3 per triangle allowed)", where),
+                    vertices_, 3 * options_.max_triangles, "vertices", limit_flags::kTriangles));
 
             auto [slot, inserted] =
                 slot_of_material.emplace(p.material, static_cast<int>(mesh.materials.size()));
@@ -755,7 +767,7 @@ private:
                                        static_cast<float>(uvs->at(v, 1)))
                            : glm::vec2(0.0f);
             };
-            if (mesh_normals && !normals) {
+            if (flat) {
                 // §3.7.2.1: without normals, flat normals; a mesh whose other
                 // primitives have normals needs them per vertex, so these
                 // triangles get their own vertices.

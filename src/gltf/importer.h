@@ -17,6 +17,7 @@
 
 #include "scene/scene.h"
 #include "util/fileloc.h"
+#include "util/limits.h"
 
 namespace smear::gltf {
 
@@ -28,6 +29,11 @@ struct ImportOptions {
     // false: meshes and images are not decoded (objects keep mesh = -1),
     // for tools that need only the animation.
     bool load_meshes = true;
+    // Triangles over all meshes of the file (and three vertices per
+    // triangle), checked primitive by primitive while they are built: a few
+    // hundred bytes of JSON can declare millions of vertices without a
+    // bufferView (zeros), reused by any number of primitives.
+    int64_t max_triangles = ResourceLimits{}.max_triangles;
 };
 
 struct ImportedCamera {

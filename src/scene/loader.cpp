@@ -1323,6 +1323,7 @@ private:
             const size_t errors_before = sink_.ErrorCount();
             gltf::ImportOptions options;
             options.load_meshes = options_.load_meshes;
+            options.max_triangles = options_.limits.max_triangles;
             const std::optional<std::string> file = r.String("gltf");
             if (!r.Has("gltf")) r.Missing("gltf", "the .gltf or .glb file to import");
             if (const toml::node* a = r.Node("animation")) {
