@@ -219,7 +219,12 @@ LightSet::LightSet(const std::vector<scene::Light>& lights) {
                     // times the area 2 pi^2 of the (u,v) -> sphere map, over 4 pi.
                     mean_luminance = map.distribution.Integral() * kPi / 2.0;
                 }
-                weight = kPi * mean_luminance;
+                // A constant environment is left to BSDF sampling alone (as Cycles
+                // does): its integrand is the BSDF lobe times a constant, which the
+                // BSDF samples exactly, while uniform sphere samples waste half their
+                // directions below the surface and the MIS blend adds variance.
+                // Weight 0: never chosen and Pdf 0, so escaping rays get full weight.
+                weight = env_map_ ? kPi * mean_luminance : 0.0;
                 environment_ = static_cast<int>(entries_.size());
                 break;
             }

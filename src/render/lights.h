@@ -14,8 +14,13 @@
 // Selection probability, proportional to an estimate of power:
 //   sphere: power * luminance(color);
 //   directional: irradiance * luminance(color);
-//   environment: pi * intensity * luminance(color) * mean map luminance (the
-//   irradiance it delivers to a surface; a constant environment has mean 1).
+//   environment map: pi * intensity * luminance(color) * mean map luminance
+//   (the irradiance it delivers to a surface);
+//   constant environment: 0, never light-sampled. Cosine-weighted (or any BSDF)
+//   sampling integrates BSDF x constant with no more variance than the BSDF
+//   itself, uniform sphere sampling wastes half its samples below the surface,
+//   so the integrator finds it by BSDF-sampled rays alone (Pdf() is 0 for it:
+//   full MIS weight), as Cycles does for a world shader without spatial variation.
 // Sphere lights' power (watts) and the infinite lights' irradiance (W/m^2) are
 // not comparable without the scene's size, so when both kinds exist each kind
 // gets half of the probability, shared within the kind by the estimates above.

@@ -165,28 +165,86 @@ TEST(LightSet, SphereIrradianceMatchesAnalytic) {
     EXPECT_NEAR(inside.mean, kPi * L, 5.0 * inside.standard_error);
 }
 
+// Irradiance at p (normal n) as the path integrator estimates it: one light
+// sample and one cosine-weighted sample per estimate, combined by the power
+// heuristic with the densities Sample() and Pdf() report. A light the set leaves
+// out of light sampling (a constant environment) must be found by the cosine
+// samples alone, at full weight.
+Estimate IrradianceByMis(const LightSet& lights, const glm::dvec3& p, const glm::dvec3& n,
+                         int count, uint64_t seed) {
+    std::mt19937_64 rng(seed);
+    const Frame frame = Frame::FromZ(n);
+    double sum = 0.0, sum2 = 0.0;
+    for (int i = 0; i < count; ++i) {
+        double v = 0.0;
+        if (auto s = lights.Sample(p, Uniform(rng), {Uniform(rng), Uniform(rng)})) {
+            const double cos = std::max(0.0, glm::dot(n, s->wi));
+            v += s->radiance.x * cos / s->pdf * PowerHeuristic(s->pdf, CosineHemispherePdf(cos));
+        }
+        const glm::dvec3 local = SampleCosineHemisphere({Uniform(rng), Uniform(rng)});
+        const glm::dvec3 wi = frame.FromLocal(local);
+        const double bsdf_pdf = CosineHemispherePdf(local.z);
+        if (bsdf_pdf > 0.0) {
+            const auto hit = lights.IntersectSpheres(p, wi, kInf);
+            const double radiance = hit ? hit->radiance.x : lights.Escaped(wi).x;
+            v += radiance * local.z / bsdf_pdf * PowerHeuristic(bsdf_pdf, lights.Pdf(p, wi));
+        }
+        sum += v;
+        sum2 += v * v;
+    }
+    double mean = sum / count;
+    return {mean, std::sqrt(std::max(0.0, sum2 / count - mean * mean) / count)};
+}
+
 TEST(LightSet, MixturePdfAndOcclusionBetweenLights) {
     // A sphere overhead in front of a constant environment: the sphere hides its
     // cap of the sky, so E = pi (L_s sin^2 t + L_e cos^2 t) on an upward surface.
     const glm::dvec3 c(0.0, 2.0, 0.0);
     const double r = 1.0, power = 50.0, env = 0.7;
     LightSet lights({Sphere(c, r, power), Environment(env)});
-    EXPECT_DOUBLE_EQ(lights.SelectionProbability(0), 0.5);
-    EXPECT_DOUBLE_EQ(lights.SelectionProbability(1), 0.5);
+    // The constant environment is left to BSDF sampling: every light sample goes
+    // to the sphere, and no direction has a light-sampling density from the sky.
+    EXPECT_DOUBLE_EQ(lights.SelectionProbability(0), 1.0);
+    EXPECT_EQ(lights.SelectionProbability(1), 0.0);
+    EXPECT_EQ(lights.Pdf({0, 0, 0}, {0, -1, 0}), 0.0);
     const glm::dvec3 p(0.0);
     std::mt19937_64 rng(9);
     for (int i = 0; i < 500; ++i) {
         auto s = lights.Sample(p, Uniform(rng), {Uniform(rng), Uniform(rng)});
         ASSERT_TRUE(s);
         EXPECT_EQ(lights.Pdf(p, s->wi), s->pdf);
-        const bool towards_sphere = lights.IntersectSpheres(p, s->wi, kInf).has_value();
-        EXPECT_EQ(s->radiance.x, towards_sphere ? SphereRadiance(power, r) : env);
-        EXPECT_EQ(std::isinf(s->distance), !towards_sphere);
+        EXPECT_TRUE(lights.IntersectSpheres(p, s->wi, kInf).has_value());
+        EXPECT_EQ(s->radiance.x, SphereRadiance(power, r));
     }
     const double sin2 = r * r / 4.0;
+    // Light sampling alone now sees the sphere only.
+    Estimate light_only = IrradianceByLightSampling(lights, p, {0, 1, 0}, 200000, 10);
+    EXPECT_NEAR(light_only.mean, kPi * SphereRadiance(power, r) * sin2,
+                5.0 * light_only.standard_error);  // 5 standard errors
+    // Both strategies together: the whole sky, less the cap the sphere hides.
     const double analytic = kPi * (SphereRadiance(power, r) * sin2 + env * (1.0 - sin2));
-    Estimate e = IrradianceByLightSampling(lights, p, {0, 1, 0}, 400000, 10);
+    Estimate e = IrradianceByMis(lights, p, {0, 1, 0}, 400000, 11);
     EXPECT_NEAR(e.mean, analytic, 5.0 * e.standard_error);  // 5 standard errors
+    EXPECT_GT(e.standard_error, 0.0);
+}
+
+TEST(LightSet, ConstantEnvironmentAloneIsNotLightSampled) {
+    // Only a constant sky: nothing to light-sample (the integrator then skips
+    // next-event estimation), and cosine sampling alone gives E = pi L with no
+    // variance at all on an unoccluded surface.
+    const double env = 0.7;
+    LightSet lights({Environment(env)});
+    EXPECT_TRUE(lights.empty());
+    EXPECT_FALSE(lights.Sample({0, 0, 0}, 0.5, {0.5, 0.5}));
+    EXPECT_EQ(lights.Escaped({0.3, -0.4, 0.1}), glm::dvec3(env));
+    const Estimate e =
+        IrradianceByMis(lights, {0, 0, 0}, glm::normalize(glm::dvec3(1, 2, 3)), 1000, 12);
+    // Each estimate is L cos / (cos / pi) = pi L up to rounding.
+    EXPECT_NEAR(e.mean, kPi * env, 1e-12);
+    // Zero variance; the one-pass formula sum2/n - mean^2 cancels to ~1e-16 * mean^2,
+    // so its square root is ~1e-8 / sqrt(n) at most. Light-sampling the sky
+    // uniformly as well would give ~1e-2.
+    EXPECT_LT(e.standard_error, 1e-6);
 }
 
 TEST(LightSet, SelectionFollowsPowerAndSkipsDarkLights) {
@@ -195,12 +253,13 @@ TEST(LightSet, SelectionFollowsPowerAndSkipsDarkLights) {
     EXPECT_DOUBLE_EQ(two.SelectionProbability(0), 0.25);
     EXPECT_DOUBLE_EQ(two.SelectionProbability(1), 0.75);
     EXPECT_EQ(two.SelectionProbability(2), 0.0);
-    // Directional irradiance and environment mean luminance share the infinite half.
+    // A directional light takes the whole infinite half: the constant
+    // environment beside it is not light-sampled.
     LightSet mixed(
         {Sphere({0, 5, 0}, 0.1, 100.0), Directional({0, -1, 0}, 0.0, 3.0 * kPi), Environment(1.0)});
     EXPECT_DOUBLE_EQ(mixed.SelectionProbability(0), 0.5);
-    EXPECT_NEAR(mixed.SelectionProbability(1), 0.375, 1e-15);  // 3 pi of 4 pi
-    EXPECT_NEAR(mixed.SelectionProbability(2), 0.125, 1e-15);
+    EXPECT_DOUBLE_EQ(mixed.SelectionProbability(1), 0.5);
+    EXPECT_EQ(mixed.SelectionProbability(2), 0.0);
     EXPECT_TRUE(LightSet({}).empty());
     EXPECT_TRUE(LightSet({Sphere({0, 0, 0}, 1, 0.0)}).empty());
     EXPECT_FALSE(two.empty());
@@ -458,6 +517,14 @@ TEST_F(EnvironmentMapTest, SamplesFollowPdfChiSquare) {
     auto uniform = testing::ChiSquareTest(
         observed, expected_for([](const glm::dvec3&) { return UniformSpherePdf(); }), n, kLevel);
     EXPECT_FALSE(uniform.passed) << uniform.message;
+}
+
+TEST_F(EnvironmentMapTest, IsLightSampledUnlikeAConstantSky) {
+    // A map has bright spots BSDF sampling would find rarely: it keeps its share.
+    EXPECT_FALSE(LightSet({Environment(1.0, path_)}).empty());
+    LightSet lights({Sphere({0, 5, 0}, 0.1, 100.0), Environment(1.0, path_)});
+    EXPECT_DOUBLE_EQ(lights.SelectionProbability(0), 0.5);
+    EXPECT_DOUBLE_EQ(lights.SelectionProbability(1), 0.5);
 }
 
 TEST(LightSetChiSquare, SphereLightCone) {
