@@ -161,7 +161,10 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         ray = Ray{OffsetRayOrigin(p, ng, wi_world), wi_world};
 
         if (depth + 1 >= kRussianRouletteDepth) {
-            const double survive = std::min(1.0, MaxComponent(beta));
+            // The square root (as Cycles) ends dim paths less eagerly than
+            // max(beta) would: beta is renormalised by every survival, so
+            // max(beta) kills at each vertex with probability 1 - albedo.
+            const double survive = std::min(1.0, std::sqrt(MaxComponent(beta)));
             if (!(u_roulette < survive)) break;
             beta /= survive;
         }

@@ -418,5 +418,45 @@ TEST(RenderFurnace, DiffuseSphereInWhiteEnvironmentReflectsItsAlbedo) {
     EXPECT_NEAR(sum / inside, kAlbedo * kEnvironment, kSigmas * std::sqrt(sum_variance) / inside + 1e-6);
 }
 
+TEST(RenderFurnace, InsideADiffuseSphereAroundALightEveryBounceAddsAlbedoTimesTheLast) {
+    // A light at the centre of a closed Lambertian sphere of albedo a and radius
+    // R lights the wall uniformly, E = P / (4 pi R^2), so each bounce returns a
+    // times the radiance of the one before: with max_bounces N the wall shows
+    // L = (a / pi) E (1 + a + ... + a^(N-1)). The deep bounces (41 % of L for
+    // a = 0.8, N = 8) are where Russian roulette acts, and the light is found
+    // by both light sampling and BSDF rays, so this checks both are unbiased.
+    constexpr double kAlbedo = 0.8, kRadius = 2.0, kPower = 100.0;
+    constexpr int kBounces = 8;
+    scene::Scene s = BaseScene(16, 16, 256, 0.5);
+    s.render.max_bounces = kBounces;
+    const int mat = AddMaterial(s, Type::Diffuse, glm::dvec3(kAlbedo));
+    AddObject(s, AddMesh(s, SphereMesh(static_cast<float>(kRadius), 48, 96)), mat,
+              StaticTrack({0, 0, 0}));
+    // The camera looks down -Z from z = -0.5: the light at the centre is behind it.
+    s.camera.track = StaticTrack({0.0, 0.0, -0.5});
+    scene::Light light;
+    light.type = scene::Light::Type::Sphere;
+    light.position = glm::dvec3(0.0);
+    light.radius = 0.02;
+    light.power = kPower;
+    s.lights.push_back(light);
+    const RenderedFrame f = RenderScene(s);
+    const double irradiance = kPower / (4.0 * kPi * kRadius * kRadius);
+    const double expected =
+        kAlbedo * kInvPi * irradiance * (1.0 - std::pow(kAlbedo, kBounces)) / (1.0 - kAlbedo);
+    double sum = 0.0, sum_variance = 0.0;
+    for (int y = 0; y < 16; ++y)
+        for (int x = 0; x < 16; ++x) {
+            sum += Red(f.image, x, y);
+            sum_variance += RedVariance(f.image, x, y);
+        }
+    const double mean = sum / 256.0;
+    // Noise: 5 standard errors of the mean. Model: the 48 x 96 polygon's faces
+    // lie up to R (1 - cos(pi / 48)) = 0.2 % of R inside the sphere, so E on
+    // them is up to 0.4 % higher, and the light hides ~(r / R)^2 / 4 of the
+    // wall from itself: 0.5 % in all.
+    EXPECT_NEAR(mean, expected, kSigmas * std::sqrt(sum_variance) / 256.0 + 0.005 * expected);
+}
+
 }  // namespace
 }  // namespace smear::render
