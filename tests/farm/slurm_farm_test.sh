@@ -154,9 +154,13 @@ grep -Eq "^ +[34] missing" "$work/status.txt" || fail "task 2's frames (3, 4) sh
   || { cat "$work/farm3.txt" >&2; fail "the resubmission did not complete the shot"; }
 cat "$work/farm3.txt"
 job3=$(sed -n 's/^submitted job \([0-9]*\).*/\1/p' "$work/farm3.txt")
-# The resubmitted job rendered only what the kill left undone.
+# The resubmitted job rendered only what the kill left undone: the frames
+# status reported missing (3 and 4, or only 4 when frame 3 was written before
+# the kill landed: smear starts in ~30 ms, so it can be).
 rendered=$(cat "$shot/farm2/farm/logs/${job3}"_*.log | sed -n 's/^frame \([0-9]*\) (.*/\1/p' | sort -n | tr '\n' ' ')
-[ "$rendered" = "3 4 " ] || fail "the resubmission rendered frames [$rendered], expected only 3 and 4"
+undone=$(sed -n 's/^ *\([34]\) missing .*/\1/p' "$work/status.txt" | sort -n | tr '\n' ' ')
+[ "$rendered" = "$undone" ] \
+  || fail "the resubmission rendered frames [$rendered], expected only the missing [$undone]"
 same_as_single "$shot/farm2"
 echo "part 2: killed task 2 mid-frame; the resubmission completed the shot, bit-identical"
 echo PASS
