@@ -2,7 +2,6 @@
 // idiff-style (see docs/diff.md and image/compare.h for the semantics).
 // Exit codes: 0 pass, 1 warn, 2 fail, 3 size/channel mismatch, 4 file error.
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -367,19 +366,15 @@ std::optional<long long> FrameNumber(const fs::path& file) {
     return std::stoll(stem.substr(begin, end - begin));
 }
 
-std::set<std::string> ReadableExtensions() {
-    std::set<std::string> exts;
-    for (const auto& [format, list] : OIIO::get_extension_map())
-        for (const auto& e : list) exts.insert(e);
-    return exts;
-}
-
 struct FrameList {
     std::map<long long, fs::path> frames;
     std::string error;
 };
 
-FrameList ListFrames(const fs::path& dir, const std::set<std::string>& exts) {
+// Numbered files in `dir` with an extension smear reads. Only a numbered
+// file that is not *.exr asks OpenImageIO about its extension (loading the
+// plugin), so a folder of EXR frames never loads it.
+FrameList ListFrames(const fs::path& dir) {
     FrameList list;
     std::map<long long, std::vector<std::string>> clashes;
     std::error_code ec;
@@ -388,10 +383,14 @@ FrameList ListFrames(const fs::path& dir, const std::set<std::string>& exts) {
         std::string ext = entry.path().extension().string();
         if (ext.empty()) continue;
         ext = ext.substr(1);
-        for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-        if (!exts.count(ext)) continue;
         const auto number = FrameNumber(entry.path());
         if (!number) continue;
+        try {
+            if (!image::IsReadableImageExtension(ext, entry.path().string())) continue;
+        } catch (const std::exception& e) {
+            list.error = e.what();
+            return list;
+        }
         auto [it, inserted] = list.frames.emplace(*number, entry.path());
         if (!inserted) clashes[*number].push_back(entry.path().filename().string());
     }
@@ -418,9 +417,8 @@ const CompareResult* WorstPart(const FileCompareResult& r) {
 }
 
 int RunSequence(const DiffArgs& a) {
-    const auto exts = ReadableExtensions();
-    const FrameList ref = ListFrames(a.ref, exts);
-    const FrameList test = ListFrames(a.test, exts);
+    const FrameList ref = ListFrames(a.ref);
+    const FrameList test = ListFrames(a.test);
     for (const std::string& error : {ref.error, test.error}) {
         if (error.empty()) continue;
         std::fprintf(stderr, "smear diff: error: %s\n", error.c_str());

@@ -1,12 +1,15 @@
 #include "cli/limit_options.h"
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <limits>
 #include <string>
+
+#include "image/image_io.h"
+#include "image/oiio_plugin.h"
 
 namespace smear::cli {
 
@@ -31,20 +34,25 @@ void AddLimitOptions(CLI::App* cmd, ResourceLimits* limits) {
 }
 
 void CheckSceneImages(const scene::Scene& scene, const ResourceLimits& limits) {
-    OIIO::attribute("limits:imagesize_MB",
-                    static_cast<int>(std::min<std::int64_t>(limits.max_image_mb,
-                                                            std::numeric_limits<int>::max())));
+    // Applied to OpenImageIO when (if) its plugin loads for a non-EXR map.
+    image::SetOiioLimits(limits.max_image_mb, 1024);
     for (const scene::Light& light : scene.lights) {
         if (light.map_path.empty()) continue;
-        auto in = OIIO::ImageInput::open(light.map_path);
-        if (!in) continue;  // the renderer reports unreadable maps with their position
-        const OIIO::ImageSpec& spec = in->spec();
-        // The renderer decodes up to 3 channels as float; 64-bit products of
-        // values each below 2^31 cannot overflow.
-        const std::int64_t bytes =
-            static_cast<std::int64_t>(std::max(spec.width, 0)) * std::max(spec.height, 0) *
-            std::min(std::max(spec.nchannels, 0), 3) * static_cast<std::int64_t>(sizeof(float));
-        const std::int64_t mb = (bytes + (1 << 20) - 1) >> 20;
+        image::ImageHeader spec;
+        try {
+            spec = image::ReadImageHeader(light.map_path);
+        } catch (const std::exception&) {
+            continue;  // the renderer reports unreadable maps with their position
+        }
+        // The renderer keeps up to 3 channels as float. In long double: an
+        // EXR data window may span 2^32 pixels a side.
+        const long double bytes =
+            static_cast<long double>(std::max<std::int64_t>(spec.width, 0)) *
+            static_cast<long double>(std::max<std::int64_t>(spec.height, 0)) *
+            static_cast<long double>(std::clamp<std::int64_t>(spec.channels, 0, 3)) * sizeof(float);
+        const long double mb_exact = std::ceil(bytes / (1 << 20));
+        const std::int64_t mb = mb_exact > 9.0e18L ? std::numeric_limits<std::int64_t>::max()
+                                                   : static_cast<std::int64_t>(mb_exact);
         if (mb > limits.max_image_mb) {
             const std::string where = light.loc.line > 0 ? light.loc.ToString() + ": " : "";
             throw LimitError(where +

@@ -1,17 +1,24 @@
 #include "image/exr_output.h"
 
+#include <ImfChannelList.h>
+#include <ImfDoubleAttribute.h>
+#include <ImfFloatAttribute.h>
+#include <ImfIntAttribute.h>
+#include <ImfMatrixAttribute.h>
+#include <ImfStringAttribute.h>
+#include <half.h>
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <stdexcept>
 #include <system_error>
+#include <vector>
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
-
+#include "image/exr_file.h"
 #include "util/checked_write.h"
 
 namespace smear::image {
@@ -21,20 +28,24 @@ std::runtime_error WriteError(const std::string& path, const std::string& messag
     return std::runtime_error("cannot write " + path + ": " + message);
 }
 
-void SetAttribute(OIIO::ImageSpec& spec, const ExrAttribute& a) {
+// The EXR attribute types OpenImageIO wrote for each value type: int, float,
+// double, string and m44f, so readers asking for the old types still get them.
+void SetAttribute(Imf::Header& header, const ExrAttribute& a) {
     std::visit(
         [&](const auto& v) {
             using T = std::decay_t<decltype(v)>;
             if constexpr (std::is_same_v<T, int>) {
-                spec.attribute(a.name, v);
+                header.insert(a.name, Imf::IntAttribute(v));
             } else if constexpr (std::is_same_v<T, float>) {
-                spec.attribute(a.name, v);
+                header.insert(a.name, Imf::FloatAttribute(v));
             } else if constexpr (std::is_same_v<T, double>) {
-                spec.attribute(a.name, OIIO::TypeDesc::DOUBLE, &v);
+                header.insert(a.name, Imf::DoubleAttribute(v));
             } else if constexpr (std::is_same_v<T, std::string>) {
-                spec.attribute(a.name, v);
+                header.insert(a.name, Imf::StringAttribute(v));
             } else {
-                spec.attribute(a.name, OIIO::TypeMatrix44, v.data());
+                Imath::M44f m;
+                std::memcpy(&m[0][0], v.data(), sizeof(float) * 16);
+                header.insert(a.name, Imf::M44fAttribute(m));
             }
         },
         a.value);
@@ -63,54 +74,48 @@ void WriteExrAtomic(const std::string& path, const ExrFrame& frame) {
     const fs::path temporary = target.parent_path() /
         ("." + target.filename().string() + ".tmp" + std::to_string(::getpid()) + ".exr");
 
-    const int nchannels = static_cast<int>(frame.channels.size());
-    OIIO::ImageSpec spec(frame.width, frame.height, nchannels, OIIO::TypeDesc::FLOAT);
-    spec.channelnames.clear();
-    spec.channelformats.clear();
-    bool any_half = false;
-    for (const ExrChannel& c : frame.channels) {
-        spec.channelnames.push_back(c.name);
-        spec.channelformats.push_back(c.half ? OIIO::TypeDesc::HALF : OIIO::TypeDesc::FLOAT);
-        any_half = any_half || c.half;
-    }
-    spec.alpha_channel = -1;
-    spec.z_channel = -1;
-    for (int i = 0; i < nchannels; ++i) {
-        if (frame.channels[i].name == "A") spec.alpha_channel = i;
-        if (frame.channels[i].name == "Z") spec.z_channel = i;
-    }
-    spec.attribute("compression", frame.compression);
-    for (const ExrAttribute& a : frame.attributes) SetAttribute(spec, a);
-    (void)any_half;
-
-    // Interleave once; OIIO converts each channel to its stored format.
-    std::vector<float> interleaved(pixels * static_cast<size_t>(nchannels));
-    for (size_t p = 0; p < pixels; ++p)
-        for (int c = 0; c < nchannels; ++c)
-            interleaved[p * static_cast<size_t>(nchannels) + static_cast<size_t>(c)] =
-                frame.channels[c].values[p];
-
     auto fail = [&](const std::string& message) {
         fs::remove(temporary, ec);
         return WriteError(path, message);
     };
     {
-        auto out = OIIO::ImageOutput::create("openexr");
-        if (!out) throw fail("OpenImageIO has no OpenEXR writer: " + OIIO::geterror());
-        // Encoded in memory, then written with every system call checked: the
-        // OpenEXR writer loses an error at its final flush (a full disk,
-        // ulimit -f) and would leave a short file that looks written.
-        OIIO::Filesystem::IOVecOutput encoded;
-        if (!out->set_ioproxy(&encoded) || !out->open(temporary.string(), spec))
-            throw fail(out->geterror());
-        if (!out->write_image(OIIO::TypeDesc::FLOAT, interleaved.data())) {
-            const std::string message = out->geterror();
-            out->close();
-            throw fail(message);
-        }
-        if (!out->close()) throw fail(out->geterror());
+        std::vector<unsigned char> encoded;
         try {
-            WriteFileChecked(temporary.string(), encoded.buffer());
+            exr::OutputPart part{exr::MakeHeader(frame.width, frame.height, 0, 0,
+                                                 exr::ParseCompression(frame.compression)),
+                                 {}};
+            for (const ExrAttribute& a : frame.attributes) SetAttribute(part.header, a);
+            // Each plane is its own slice, so nothing is interleaved. OpenEXR
+            // converts only when reading, so half planes are converted here,
+            // rounding to nearest even as OpenImageIO did.
+            const Imath::Box2i window = part.header.dataWindow();
+            std::vector<std::vector<Imath::half>> half_planes;
+            half_planes.reserve(frame.channels.size());
+            for (const ExrChannel& c : frame.channels) {
+                part.header.channels().insert(c.name,
+                                              Imf::Channel(c.half ? Imf::HALF : Imf::FLOAT));
+                if (c.half) {
+                    half_planes.emplace_back(c.values.begin(), c.values.end());
+                    part.frame_buffer.insert(
+                        c.name,
+                        Imf::Slice::Make(Imf::HALF, half_planes.back().data(), window,
+                                         sizeof(Imath::half),
+                                         sizeof(Imath::half) * static_cast<size_t>(frame.width)));
+                } else {
+                    part.frame_buffer.insert(
+                        c.name, Imf::Slice::Make(Imf::FLOAT, c.values.data(), window, sizeof(float),
+                                                 sizeof(float) * static_cast<size_t>(frame.width)));
+                }
+            }
+            // Encoded in memory, then written with every system call checked:
+            // OpenEXR's file writer loses an error at its final flush (a full
+            // disk, ulimit -f) and would leave a short file that looks written.
+            encoded = exr::Encode({part});
+        } catch (const std::exception& e) {
+            throw fail(e.what());
+        }
+        try {
+            WriteFileChecked(temporary.string(), encoded);
         } catch (const std::system_error& e) {
             throw fail(e.code().message());
         }

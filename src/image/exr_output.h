@@ -1,5 +1,5 @@
 #pragma once
-// Writing a rendered frame: one multi-channel OpenEXR file through OIIO, with
+// Writing a rendered frame: one multi-channel OpenEXR file (through OpenEXR), with
 // per-channel half/float storage, lossless compression and typed metadata,
 // written to a temporary name in the destination folder and renamed into
 // place so a crash never leaves a truncated file that looks valid.
@@ -35,7 +35,7 @@ struct ExrFrame {
 };
 
 // Creates missing parent folders. Throws std::runtime_error naming the path on
-// any failure (bad channel sizes, unwritable folder, OIIO errors); the
+// any failure (bad channel sizes, unwritable folder, OpenEXR errors); the
 // temporary file is removed on failure.
 void WriteExrAtomic(const std::string& path, const ExrFrame& frame);
 

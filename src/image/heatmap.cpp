@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "image/image_io.h"
+#include "image/tonemap.h"
 
 namespace smear::image {
 namespace {
@@ -121,8 +122,11 @@ void WriteHeatmapPng(const std::string& path, std::span<const float> errors, int
     cairo_show_text(c, "NaN/Inf");
     cairo_surface_flush(surface.get());
 
-    const cairo_status_t status = cairo_surface_write_to_png(surface.get(), path.c_str());
-    if (status != CAIRO_STATUS_SUCCESS) throw ImageWriteError(path, cairo_status_to_string(status));
+    try {
+        WritePngAtomic(path, surface.get());
+    } catch (const std::exception& e) {
+        throw ImageWriteError(path, e.what());
+    }
 }
 
 }  // namespace smear::image

@@ -1,11 +1,12 @@
 #include "image/tonemap.h"
 
-#include <OpenImageIO/filesystem.h>
-#include <OpenImageIO/imageio.h>
+#include <cairo.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <stdexcept>
 
 #include "util/atomic_file.h"
@@ -53,16 +54,45 @@ void WritePngAtomic(const std::string& path, int width, int height,
         rgb8.size() != 3 * static_cast<size_t>(width) * static_cast<size_t>(height))
         throw std::runtime_error(fmt::format("cannot write {}: {} bytes for a {}x{} RGB image",
                                              path, rgb8.size(), width, height));
-    AtomicFile file(path);
-    auto out = OIIO::ImageOutput::create("png");
-    if (!out) throw std::runtime_error("OpenImageIO has no PNG writer: " + OIIO::geterror());
-    const OIIO::ImageSpec spec(width, height, 3, OIIO::TypeDesc::UINT8);
+    // cairo's RGB24 is one native-endian 0x00RRGGBB word per pixel; it
+    // writes that as an 8-bit RGB PNG, the bytes unchanged.
+    const std::unique_ptr<cairo_surface_t, decltype(&cairo_surface_destroy)> surface(
+        cairo_image_surface_create(CAIRO_FORMAT_RGB24, width, height), &cairo_surface_destroy);
+    if (cairo_surface_status(surface.get()) != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error(
+            fmt::format("cannot write {}: {}", path,
+                        cairo_status_to_string(cairo_surface_status(surface.get()))));
+    cairo_surface_flush(surface.get());
+    unsigned char* data = cairo_image_surface_get_data(surface.get());
+    const int stride = cairo_image_surface_get_stride(surface.get());
+    for (int y = 0; y < height; ++y) {
+        auto* row =
+            reinterpret_cast<std::uint32_t*>(data + static_cast<std::ptrdiff_t>(y) * stride);
+        for (int x = 0; x < width; ++x) {
+            const std::uint8_t* p = &rgb8[3 * (static_cast<size_t>(y) * static_cast<size_t>(width) +
+                                               static_cast<size_t>(x))];
+            row[x] = (std::uint32_t{p[0]} << 16) | (std::uint32_t{p[1]} << 8) | std::uint32_t{p[2]};
+        }
+    }
+    cairo_surface_mark_dirty(surface.get());
+
+    WritePngAtomic(path, surface.get());
+}
+
+void WritePngAtomic(const std::string& path, cairo_surface_t* surface) {
     // Encoded in memory and written with every call checked (util/checked_write.h).
-    OIIO::Filesystem::IOVecOutput encoded;
-    if (!out->set_ioproxy(&encoded) || !out->open(file.temp_path(), spec) ||
-        !out->write_image(OIIO::TypeDesc::UINT8, rgb8.data()) || !out->close())
-        throw std::runtime_error(fmt::format("cannot write {}: {}", path, out->geterror()));
-    WriteFileChecked(file.temp_path(), encoded.buffer());
+    std::vector<unsigned char> encoded;
+    const auto append = [](void* closure, const unsigned char* bytes, unsigned int length) {
+        auto* out = static_cast<std::vector<unsigned char>*>(closure);
+        out->insert(out->end(), bytes, bytes + length);
+        return CAIRO_STATUS_SUCCESS;
+    };
+    const cairo_status_t status = cairo_surface_write_to_png_stream(surface, append, &encoded);
+    if (status != CAIRO_STATUS_SUCCESS)
+        throw std::runtime_error(
+            fmt::format("cannot write {}: {}", path, cairo_status_to_string(status)));
+    AtomicFile file(path);
+    WriteFileChecked(file.temp_path(), encoded);
     file.Commit();
 }
 

@@ -8,6 +8,8 @@
 #include <string_view>
 #include <vector>
 
+typedef struct _cairo_surface cairo_surface_t;
+
 namespace smear::image {
 
 enum class ToneCurve {
@@ -39,5 +41,9 @@ std::vector<std::uint8_t> TonemapToRgb8(const std::vector<float>& rgb,
 // Throws std::runtime_error naming the path.
 void WritePngAtomic(const std::string& path, int width, int height,
                     const std::vector<std::uint8_t>& rgb8);
+
+// A cairo image surface as PNG, encoded in memory, written with every call
+// checked (util/checked_write.h), through a temporary file and rename.
+void WritePngAtomic(const std::string& path, cairo_surface_t* surface);
 
 }  // namespace smear::image

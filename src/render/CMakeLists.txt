@@ -10,3 +10,5 @@ foreach(test_source ${SMEAR_RENDER_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   smear_add_test(NAME render_${test_name} SOURCES ${test_source} LIBS smear_render)
 endforeach()
+# Writes its test maps with OpenImageIO.
+target_link_libraries(render_lights_test PRIVATE PkgConfig::OIIO)

@@ -1,12 +1,13 @@
 #include "render/lights.h"
 
-#include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+
+#include "image/image_io.h"
 
 namespace smear::render {
 
@@ -174,23 +175,26 @@ LightSet::LightSet(const std::vector<scene::Light>& lights) {
                     env_map_ = EnvironmentMap{};
                     std::string where = l.loc.ToString();
                     if (!where.empty()) where += ": ";
-                    auto in = OIIO::ImageInput::open(l.map_path);
-                    if (!in)
+                    // OpenEXR directly; other formats through the OpenImageIO plugin.
+                    image::Image decoded;
+                    try {
+                        decoded = image::ReadFirstImagePart(l.map_path);
+                    } catch (const std::exception& e) {
                         throw std::runtime_error(
                             fmt::format("{}environment map \"{}\" cannot be read: {}", where,
-                                        l.map_path, OIIO::geterror()));
-                    const OIIO::ImageSpec& spec = in->spec();
-                    const int w = spec.width, h = spec.height, nch = spec.nchannels;
+                                        l.map_path, e.what()));
+                    }
+                    const int w = decoded.width, h = decoded.height, nch = decoded.num_channels();
                     if (w < 1 || h < 1 || nch < 1)
                         throw std::runtime_error(fmt::format(
                             "{}environment map \"{}\" has no pixels", where, l.map_path));
+                    // The first three channels (R, G, B: image_io orders them
+                    // first), or the only one as grey.
                     const int channels = nch >= 3 ? 3 : 1;
                     std::vector<float> pixels(static_cast<size_t>(w) * h * channels);
-                    if (!in->read_image(0, 0, 0, channels, OIIO::TypeDesc::FLOAT, pixels.data()))
-                        throw std::runtime_error(
-                            fmt::format("{}environment map \"{}\" cannot be read: {}", where,
-                                        l.map_path, in->geterror()));
-                    in->close();
+                    for (size_t p = 0; p < static_cast<size_t>(w) * h; ++p)
+                        for (int c = 0; c < channels; ++c)
+                            pixels[p * channels + c] = decoded.pixels[p * nch + c];
                     EnvironmentMap& map = *env_map_;
                     map.width = w;
                     map.height = h;

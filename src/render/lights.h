@@ -59,10 +59,10 @@ double Luminance(const glm::dvec3& rgb);  // Rec. 709 / sRGB primaries
 
 class LightSet {
 public:
-    // Environment maps (lat-long EXR/HDR via OIIO, equirectangular, +Y up, u=0.5 facing -Z) are
-    // read here and importance-sampled with a 2-D piecewise-constant distribution (sin(theta)
-    // weighted). Throws std::runtime_error with the file name when a map cannot be read.
-    // Throws std::invalid_argument (with the light's file position) for values no
+    // Environment maps (lat-long EXR, or HDR/PNG/... through the OIIO plugin; equirectangular,
+    // +Y up, u=0.5 facing -Z) are read here and importance-sampled with a 2-D piecewise-constant
+    // distribution (sin(theta) weighted). Throws std::runtime_error with the file name when a map
+    // cannot be read. Throws std::invalid_argument (with the light's file position) for values no
     // light can have: radius <= 0, negative power/irradiance/intensity/colour,
     // directional angle outside [0, pi), a zero direction, more than one environment.
     explicit LightSet(const std::vector<scene::Light>& lights);
