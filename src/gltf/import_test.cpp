@@ -561,6 +561,42 @@ TEST(ImportTable, ErrorsPointAtTheKeyAtFault) {
               std::string::npos);
 }
 
+TEST(ImportTable, HeightsAndFramesBeyondWhatARenderTakesAreErrors) {
+    // Values the importer accepts (finite) but the scene cannot hold as ints.
+    const struct {
+        double aspect_ratio;
+        float last_key_time;
+        std::string expected;  // after "scene.toml:"
+    } cases[] = {
+        // The [[import]] table (no "camera" key), then the "gltf" key.
+        {1e-300, 1.0f,
+         "3:1: error: import 1: camera \"Cam\"'s aspect ratio 1e-300 makes the "
+         "height 1.9999999999999998e+302 pixels at width 200, outside 1..65536"},
+        {1e-3, 1.0f,
+         "3:1: error: import 1: camera \"Cam\"'s aspect ratio 0.001 makes the height "
+         "200000 pixels at width 200, outside 1..65536; set [render] height"},
+        {2.0, 1e10f,
+         "4:1: error: import 1: the animation's keys span 0 s .. 10000000000 s, frames "
+         "0 .. 240000000000 at 24 fps: beyond +-1000000000 frames; set [render] "
+         "frames"},
+    };
+    for (const auto& c : cases) {
+        GltfBuilder b;
+        b.doc()["cameras"] = {
+            {{"type", "perspective"},
+             {"perspective", {{"yfov", 0.5}, {"aspectRatio", c.aspect_ratio}, {"znear", 0.1}}}}};
+        const int cam = b.AddNode({{"name", "Cam"}, {"camera", 0}}, false);
+        const int rig = b.AddNode({{"name", "rig"}, {"children", {cam}}});
+        b.AddChannel(0, rig, "translation", {0.0f, c.last_key_time},
+                     b.AddFloats({0, 0, 0, 1, 0, 0}, "VEC3"), "LINEAR");
+        SceneFiles f;
+        testing::WriteText(f.dir / "c.gltf", b.Gltf());
+        const std::string text =
+            ErrorText(f.Write("[render]\nwidth = 200\n[[import]]\ngltf = \"c.gltf\"\n"));
+        EXPECT_NE(text.find("scene.toml:" + c.expected), std::string::npos) << text;
+    }
+}
+
 TEST(ImportTable, AnImportThatFailsNamesTheGltfFileAndWhy) {
     SceneFiles f;
     GltfBuilder b;

@@ -106,8 +106,8 @@ std::string_view NameOf(const EnumName<E> (&names)[N], E value) {
 // ---------------------------------------------------------------------------
 // Allowed keys of each table.
 
-constexpr std::string_view kTopKeys[] = {"format",   "render", "camera", "material",
-                                         "light",    "object", "import"};
+constexpr std::string_view kTopKeys[] = {"format", "render", "camera", "material",
+                                         "light",  "object", "import"};
 constexpr std::string_view kImportKeys[] = {"gltf",     "animation", "camera",
                                             "material", "materials", "prefix"};
 constexpr std::string_view kRenderKeys[] = {
@@ -1471,10 +1471,21 @@ private:
                     scene_.camera = chosen->camera;
                     scene_.camera.loc = r.TableLoc();
                     camera_taken = true;
-                    if (!height_given && chosen->aspect_ratio > 0.0)
-                        scene_.render.height =
-                            std::max(1, static_cast<int>(std::lround(scene_.render.width /
-                                                                     chosen->aspect_ratio)));
+                    if (!height_given && chosen->aspect_ratio > 0.0) {
+                        // The same range [render] height accepts; a tiny
+                        // aspect ratio would make the height Inf (no int).
+                        const double height =
+                            std::round(scene_.render.width / chosen->aspect_ratio);
+                        if (height >= 1.0 && height <= 65536.0)
+                            scene_.render.height = static_cast<int>(height);
+                        else
+                            r.Error("camera",
+                                    fmt::format("camera \"{}\"'s aspect ratio {} makes the "
+                                                "height {} pixels at width {}, outside 1..65536; "
+                                                "set [render] height",
+                                                chosen->node_name, chosen->aspect_ratio, height,
+                                                scene_.render.width));
+                    }
                 }
             } else if (camera && !camera_given) {
                 r.Warning("camera", fmt::format("\"camera\" is unused: an earlier import "
@@ -1485,8 +1496,22 @@ private:
             // whole frames; several imports take the union.
             if (!frames_given && imported.animation >= 0) {
                 const double fps = scene_.render.fps;
-                const int first = static_cast<int>(std::lround(imported.start_time * fps));
-                const int last = static_cast<int>(std::lround(imported.end_time * fps));
+                const double first_frame = std::round(imported.start_time * fps);
+                const double last_frame = std::round(imported.end_time * fps);
+                // Frame numbers are ints; keyed times beyond their range
+                // (the importer accepts any finite time) cannot be rendered.
+                constexpr double kFrameLimit = 1e9;
+                if (!(std::fabs(first_frame) <= kFrameLimit &&
+                      std::fabs(last_frame) <= kFrameLimit)) {
+                    r.Error("gltf", fmt::format("the animation's keys span {} s .. {} s, frames "
+                                                "{} .. {} at {} fps: beyond +-{} frames; set "
+                                                "[render] frames",
+                                                imported.start_time, imported.end_time, first_frame,
+                                                last_frame, fps, kFrameLimit));
+                    continue;
+                }
+                const int first = static_cast<int>(first_frame);
+                const int last = static_cast<int>(last_frame);
                 RenderSettings& rs = scene_.render;
                 rs.first_frame = frames_taken ? std::min(rs.first_frame, first) : first;
                 rs.last_frame = frames_taken ? std::max(rs.last_frame, last) : last;
