@@ -32,12 +32,12 @@ constexpr double kDegrees = 180.0 / std::numbers::pi;
 
 scene::Scene LoadShipped(const std::string& name) {
     return scene::LoadScene(std::string(SMEAR_SOURCE_DIR) + "/scenes/" + name,
-                            scene::LoadOptions{.load_meshes = false});
+                            scene::LoadOptions{.load_meshes = false, .limits = {}});
 }
 
 scene::Scene LoadText(const std::string& text) {
     return scene::LoadSceneFromString(text, std::string(SMEAR_SOURCE_DIR) + "/scenes/test.toml",
-                                      scene::LoadOptions{.load_meshes = false});
+                                      scene::LoadOptions{.load_meshes = false, .limits = {}});
 }
 
 const anim::Track& TrackOf(const scene::Scene& s, const std::string& object) {

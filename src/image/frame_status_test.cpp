@@ -64,8 +64,9 @@ TEST_F(FrameStatusTest, EachStateIsRecognised) {
         const FrameStatus s = CheckFrameFile(c.path, c.frame, c.expected);
         EXPECT_EQ(s.state, c.want) << c.path << " frame " << c.frame << ": "
                                    << FrameStateName(s.state) << " (" << s.detail << ")";
-        if (c.want == FrameState::Damaged || c.want == FrameState::Stale)
+        if (c.want == FrameState::Damaged || c.want == FrameState::Stale) {
             EXPECT_FALSE(s.detail.empty()) << c.path;
+        }
     }
 }
 

@@ -367,7 +367,7 @@ TEST(LoadScene, ObjWarningsAreKeptAndMeshesCanBeSkipped) {
     ASSERT_EQ(scene.warnings.size(), 1u);
     EXPECT_NE(scene.warnings[0].loc.file.find("partial.obj"), std::string::npos);
     EXPECT_EQ(scene.meshes.size(), 1u);
-    const Scene animation_only = LoadScene(path, LoadOptions{.load_meshes = false});
+    const Scene animation_only = LoadScene(path, LoadOptions{.load_meshes = false, .limits = {}});
     EXPECT_TRUE(animation_only.meshes.empty());
     EXPECT_EQ(animation_only.objects[0].mesh, -1);
 }

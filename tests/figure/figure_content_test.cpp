@@ -173,7 +173,7 @@ TEST(FigureContent, SpeedCurveIsTheSampledDistanceAndKeysAreMarkedWhereTheyArePa
     for (const glm::dvec2& mark : FirstN(red, 6)) key_times.push_back(curve.TimeAt(mark.x));
     const std::vector<Sampled> at_keys = Sample(dir, flyer + " -o dart" + TimeArgs(key_times));
     const smear::scene::Scene scene = smear::scene::LoadScene(
-        kScenes + "flyer.toml", smear::scene::LoadOptions{.load_meshes = false});
+        kScenes + "flyer.toml", smear::scene::LoadOptions{.load_meshes = false, .limits = {}});
     const auto& keys = scene.objects[scene.FindObject("dart")].track.keys();
     ASSERT_EQ(keys.size(), at_keys.size());
     for (size_t k = 0; k < keys.size(); ++k)

@@ -72,8 +72,8 @@ struct Pinhole {
 };
 
 Pinhole SceneCamera(const TempDir& dir, const std::string& scene_file, int width, int height) {
-    const smear::scene::Scene scene =
-        smear::scene::LoadScene(scene_file, smear::scene::LoadOptions{.load_meshes = false});
+    const smear::scene::Scene scene = smear::scene::LoadScene(
+        scene_file, smear::scene::LoadOptions{.load_meshes = false, .limits = {}});
     Pinhole p;
     // The shipped scenes' cameras do not move, so any time will do.
     p.camera_to_world =
