@@ -11,8 +11,10 @@
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
+#include <vector>
 
 #include "util/atomic_file.h"
+#include "util/checked_write.h"
 
 namespace smear::figure {
 namespace {
@@ -272,18 +274,27 @@ void WriteDrawing(const Drawing& drawing, const std::string& path, const CanvasO
     if (format == OutputFormat::Png && (!(options.png_dpi > 0.0) || options.png_dpi > 2400.0))
         throw std::invalid_argument(
             fmt::format("PNG dpi {} out of range (expected 1 to 2400)", options.png_dpi));
-    // cairo writes as it goes: into a temporary beside the output, renamed
-    // over it only once complete, so a failure never leaves half a figure.
-    AtomicFile file(path);
-    const std::string& temp = file.temp_path();
+    // cairo encodes into memory; the bytes are then written with every
+    // system call checked into a temporary renamed over the output, so a full
+    // disk is an error (cairo's stdio output would lose a failed final flush)
+    // and a failure never leaves half a figure.
+    std::vector<unsigned char> encoded;
+    const cairo_write_func_t append = [](void* closure, const unsigned char* data,
+                                         unsigned int length) {
+        auto* bytes = static_cast<std::vector<unsigned char>*>(closure);
+        bytes->insert(bytes->end(), data, data + length);
+        return CAIRO_STATUS_SUCCESS;
+    };
     Surface surface;
     double scale = 1.0;
     switch (format) {
         case OutputFormat::Svg:
-            surface.reset(cairo_svg_surface_create(temp.c_str(), drawing.width, drawing.height));
+            surface.reset(cairo_svg_surface_create_for_stream(append, &encoded, drawing.width,
+                                                              drawing.height));
             break;
         case OutputFormat::Pdf:
-            surface.reset(cairo_pdf_surface_create(temp.c_str(), drawing.width, drawing.height));
+            surface.reset(cairo_pdf_surface_create_for_stream(append, &encoded, drawing.width,
+                                                              drawing.height));
             break;
         case OutputFormat::Png: {
             scale = options.png_dpi / 72.0;
@@ -301,10 +312,12 @@ void WriteDrawing(const Drawing& drawing, const std::string& path, const CanvasO
         CheckStatus(cairo_status(cr.get()), path);
     }
     if (format == OutputFormat::Png)
-        CheckStatus(cairo_surface_write_to_png(surface.get(), temp.c_str()), path);
+        CheckStatus(cairo_surface_write_to_png_stream(surface.get(), append, &encoded), path);
     cairo_surface_finish(surface.get());
     CheckStatus(cairo_surface_status(surface.get()), path);
-    surface.reset();  // closes the file
+    surface.reset();
+    AtomicFile file(path);
+    WriteFileChecked(file.temp_path(), encoded);
     file.Commit();
 }
 
