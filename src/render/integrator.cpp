@@ -10,6 +10,22 @@ namespace {
 bool IsBlack(const glm::dvec3& c) { return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0; }
 double MaxComponent(const glm::dvec3& c) { return std::max({c.x, c.y, c.z}); }
 
+// The per-bounce dimension layout (sampling.h), read in any order.
+constexpr int kLightChoice = 0, kLightPosition = 1, kLobe = 3, kBsdfDirection = 4, kRoulette = 6,
+              kDimensionsPerBounce = 7;
+struct BounceDimensions {
+    Sampler& sampler;
+    int first;
+    double Get1D(int offset) const {
+        sampler.SkipToDimension(first + offset);
+        return sampler.Get1D();
+    }
+    glm::dvec2 Get2D(int offset) const {
+        sampler.SkipToDimension(first + offset);
+        return sampler.Get2D();
+    }
+};
+
 scene::Material DefaultMaterial() {
     scene::Material m;
     m.name = "default";
@@ -69,6 +85,7 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
     PathSample result;
     glm::dvec3 beta(1.0);
     Ray ray = camera_ray;
+    int bounce_dimension = sampler.dimension();
     bool specular_bounce = false;  // the last bounce was a delta lobe: no MIS for what it hits
     double bsdf_pdf = 0.0;         // solid-angle pdf of the last BSDF-sampled direction
     glm::dvec3 previous_point(0.0);
@@ -111,13 +128,13 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         const glm::dvec3 emitted = bsdf.Emission();
         if (!IsBlack(emitted)) result.radiance += beta * emitted;
 
-        // The sampler's per-bounce layout is consumed whatever happens below,
-        // so every bounce reads the same dimensions.
-        const double u_light_choice = sampler.Get1D();
-        const glm::dvec2 u_light = sampler.Get2D();
-        const double u_lobe = sampler.Get1D();
-        const glm::dvec2 u_bsdf = sampler.Get2D();
-        const double u_roulette = sampler.Get1D();
+        // Every bounce owns the same kDimensionsPerBounce dimensions whatever
+        // happens below. A value depends on its dimension only, so those this
+        // bounce does not use (the last vertex's, NEE without lights, the lobe
+        // choice of a single-lobe BSDF, roulette before it starts) are skipped,
+        // not drawn: the values used are the same.
+        const BounceDimensions u{sampler, bounce_dimension};
+        bounce_dimension += kDimensionsPerBounce;
 
         if (depth >= max_bounces_) break;
         if (bsdf.type() == scene::Material::Type::Emissive) break;
@@ -130,7 +147,8 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         const glm::dvec3& ng = hit->geometric_normal;
 
         if (!bsdf.IsDelta() && !lights_->empty()) {
-            const std::optional<LightSample> ls = lights_->Sample(p, u_light_choice, u_light);
+            const std::optional<LightSample> ls =
+                lights_->Sample(p, u.Get1D(kLightChoice), u.Get2D(kLightPosition));
             if (ls && ls->pdf > 0.0 && !IsBlack(ls->radiance)) {
                 const glm::dvec3 wi = frame.ToLocal(ls->wi);
                 const glm::dvec3 f = bsdf.Evaluate(wo, wi) * std::abs(wi.z);
@@ -150,7 +168,9 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
             }
         }
 
-        const std::optional<BsdfSample> bs = bsdf.Sample(wo, u_lobe, u_bsdf);
+        // Only glass chooses a lobe (bsdf.h).
+        const double u_lobe = bsdf.type() == scene::Material::Type::Glass ? u.Get1D(kLobe) : 0.0;
+        const std::optional<BsdfSample> bs = bsdf.Sample(wo, u_lobe, u.Get2D(kBsdfDirection));
         if (!bs || !(bs->pdf > 0.0) || IsBlack(bs->f)) break;
         beta *= bs->f * (std::abs(bs->wi.z) / bs->pdf);
         if (!std::isfinite(beta.x + beta.y + beta.z)) break;
@@ -165,7 +185,7 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
             // max(beta) would: beta is renormalised by every survival, so
             // max(beta) kills at each vertex with probability 1 - albedo.
             const double survive = std::min(1.0, std::sqrt(MaxComponent(beta)));
-            if (!(u_roulette < survive)) break;
+            if (!(u.Get1D(kRoulette) < survive)) break;
             beta /= survive;
         }
     }
