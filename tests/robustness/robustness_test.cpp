@@ -361,6 +361,27 @@ TEST(Paths, AFullDiskFailsCleanlyAndKeepsFinishedFrames) {
     EXPECT_EQ(fs::last_write_time(first), finished_time);
 }
 
+TEST(Paths, AFullDiskFailsAFigureCleanlyInEveryFormat) {
+    const TempDir dir("robust_full_disk_figure");
+    dir.Write("scene.toml", TinyScene());
+    fs::create_directories(dir.path() / "fig");
+    for (const std::string extension : {"pdf", "svg", "png"}) {
+        const std::string out = "fig/channels." + extension;
+        const std::string command =
+            "\"$SMEAR\" figure channels scene.toml --object tri --out " + out;
+        // The control: unlimited, the figure is written and over 4 KB.
+        ASSERT_EQ(Shell(command, dir).exit_code, 0) << extension;
+        ASSERT_GT(fs::file_size(dir.path() / out), 4096u) << "the limit below must bite";
+        fs::remove(dir.path() / out);
+
+        const RunResult r = Shell("ulimit -f 4; " + command, dir);
+        EXPECT_EQ(r.exit_code, 1) << extension << ": " << r.err;
+        EXPECT_TRUE(Contains(r.err, ": File too large")) << r.err;
+        EXPECT_EQ(Entries(dir.path() / "fig"), std::vector<std::string>{})
+            << extension << ": no partial figure, no temporary file";
+    }
+}
+
 // --- Interrupts --------------------------------------------------------------
 
 pid_t Start(const std::vector<std::string>& args, const fs::path& cwd, const fs::path& err) {
