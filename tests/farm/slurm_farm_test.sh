@@ -102,12 +102,12 @@ frames=1-8
 "$smear" render "$scene" --frames $frames --out "$shot/single/f.####.exr" --quiet \
   || fail "single-process render failed"
 
-same_as_single() {  # every frame of $1 bit-identical to the single-process render
-  local dir=$1 f
+same_as_single() {  # every frame of $1 bit-identical to the single-process render $2
+  local dir=$1 single=${2:-$shot/single} f
   for f in $(seq 1 8); do
     name=$(printf 'f.%04d.exr' "$f")
     [ -f "$dir/$name" ] || fail "$dir/$name is missing"
-    "$smear" diff "$shot/single/$name" "$dir/$name" --fail 0 --warn 0 >"$work/diff.txt" 2>&1 \
+    "$smear" diff "$single/$name" "$dir/$name" --fail 0 --warn 0 >"$work/diff.txt" 2>&1 \
       || { cat "$work/diff.txt" >&2; fail "$dir/$name differs from the single-process render"; }
   done
 }
@@ -121,17 +121,22 @@ grep -q "8 of 8 frames done" "$work/farm1.txt" || fail "farm 1 report: $(cat "$w
 same_as_single "$shot/farm"
 echo "part 1: 8 frames in 4 tasks, bit-identical to the single-process render"
 
-# 2. Kill task 2 while it renders its first frame, then resubmit.
+# 2. Kill task 2 while it renders its first frame, then resubmit. At the
+# scene's 24 spp a frame takes ~20 ms, less than scancel needs to land, so
+# this part renders 600 spp (~0.5 s a frame) and has its own single-process
+# render to compare with.
+slow=(--spp 600)
+"$smear" render "$scene" --frames $frames --out "$shot/single2/f.####.exr" --quiet "${slow[@]}" \
+  || fail "single-process render 2 failed"
 "$smear" farm slurm "$scene" --frames $frames --tasks 4 --out "$shot/farm2/f.####.exr" \
-  --submit >"$work/farm2.txt" 2>&1 || { cat "$work/farm2.txt" >&2; fail "farm submit 2"; }
+  "${slow[@]}" --submit >"$work/farm2.txt" 2>&1 || { cat "$work/farm2.txt" >&2; fail "farm submit 2"; }
 job=$(sed -n 's/^submitted job \([0-9]*\).*/\1/p' "$work/farm2.txt")
 [ -n "$job" ] || fail "no job id in: $(cat "$work/farm2.txt")"
 killed=0
-for _ in $(seq 600); do
-  # The task's smear process exists once Slurm has started it: kill it there,
-  # before its first frame can be written.
-  if squeue --noheader -j "${job}_2" -o %T 2>/dev/null | grep -q RUNNING \
-     && pgrep -f -- "--chunk 2/4" >/dev/null; then
+for _ in $(seq 1200); do
+  # Task 2 renders frames 3 and 4: kill it once frame 3's temporary file
+  # exists, half a second before the frame can be complete.
+  if compgen -G "$shot/farm2/.f.0003.tmp-*" >/dev/null; then
     scancel --signal=KILL --full "${job}_2" && killed=1
     break
   fi
@@ -141,7 +146,8 @@ done
 for _ in $(seq 600); do
   [ -z "$(squeue --noheader -j "$job" -o %i 2>/dev/null)" ] && break; sleep 0.2
 done
-"$smear" farm status "$shot/farm2/f.####.exr" --frames $frames --scene "$scene" >"$work/status.txt"
+"$smear" farm status "$shot/farm2/f.####.exr" --frames $frames --scene "$scene" "${slow[@]}" \
+  >"$work/status.txt"
 status_rc=$?
 cat "$work/status.txt"
 [ $status_rc = 1 ] || fail "farm status should report an incomplete shot after the kill"
@@ -150,17 +156,17 @@ grep -q "damaged" "$work/status.txt" && grep -Eq "^ +[0-9]+ damaged" "$work/stat
 grep -Eq "^ +[34] missing" "$work/status.txt" || fail "task 2's frames (3, 4) should be missing"
 
 "$smear" farm slurm "$scene" --frames $frames --tasks 4 --out "$shot/farm2/f.####.exr" \
-  --submit --wait --poll-seconds 0.5 >"$work/farm3.txt" 2>&1 \
+  "${slow[@]}" --submit --wait --poll-seconds 0.5 >"$work/farm3.txt" 2>&1 \
   || { cat "$work/farm3.txt" >&2; fail "the resubmission did not complete the shot"; }
 cat "$work/farm3.txt"
 job3=$(sed -n 's/^submitted job \([0-9]*\).*/\1/p' "$work/farm3.txt")
 # The resubmitted job rendered only what the kill left undone: the frames
-# status reported missing (3 and 4, or only 4 when frame 3 was written before
-# the kill landed: smear starts in ~30 ms, so it can be).
+# status reported missing (3 and 4; only 4 if frame 3 was somehow finished
+# before the kill landed).
 rendered=$(cat "$shot/farm2/farm/logs/${job3}"_*.log | sed -n 's/^frame \([0-9]*\) (.*/\1/p' | sort -n | tr '\n' ' ')
 undone=$(sed -n 's/^ *\([34]\) missing .*/\1/p' "$work/status.txt" | sort -n | tr '\n' ' ')
 [ "$rendered" = "$undone" ] \
   || fail "the resubmission rendered frames [$rendered], expected only the missing [$undone]"
-same_as_single "$shot/farm2"
+same_as_single "$shot/farm2" "$shot/single2"
 echo "part 2: killed task 2 mid-frame; the resubmission completed the shot, bit-identical"
 echo PASS
