@@ -10,5 +10,8 @@ foreach(test_source ${SMEAR_RENDER_TESTS})
   get_filename_component(test_name ${test_source} NAME_WE)
   smear_add_test(NAME render_${test_name} SOURCES ${test_source} LIBS smear_render)
 endforeach()
-# Writes its test maps with OpenImageIO.
-target_link_libraries(render_lights_test PRIVATE PkgConfig::OIIO)
+# Writes its test maps with OpenImageIO (there is no test target when
+# SMEAR_BUILD_TESTS is off, as in the fuzz build).
+if(TARGET render_lights_test)
+  target_link_libraries(render_lights_test PRIVATE PkgConfig::OIIO)
+endif()
