@@ -384,23 +384,6 @@ TEST(Paths, AFullDiskFailsAFigureCleanlyInEveryFormat) {
 
 // --- Interrupts --------------------------------------------------------------
 
-pid_t Start(const std::vector<std::string>& args, const fs::path& cwd, const fs::path& err) {
-    const pid_t pid = fork();
-    if (pid == 0) {
-        if (chdir(cwd.c_str()) != 0) _exit(127);
-        const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        dup2(fd, 2);
-        const int null = open("/dev/null", O_WRONLY);
-        dup2(null, 1);
-        std::vector<char*> argv;
-        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        _exit(127);
-    }
-    return pid;
-}
-
 // Waits until frame `stem`'s temporary file appears: the frame has started.
 bool WaitForFrameStart(const fs::path& folder, const std::string& stem) {
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(300);
@@ -437,7 +420,7 @@ TEST(Interrupts, ResumeContinuesAfterASignalMidFrameAndKeepsFinishedFrames) {
         fs::create_directories(dir.path() / "out");
         std::vector<std::string> args = {kSmear, "render", "scene.toml"};
         args.insert(args.end(), kSlowRender.begin(), kSlowRender.end());
-        const pid_t pid = Start(args, dir.path(), dir.path() / "err.txt");
+        const pid_t pid = test::StartInBackground(args, dir.path(), dir.path() / "err.txt");
         ASSERT_GT(pid, 0);
         ASSERT_TRUE(WaitForFrameStart(dir.path() / "out", "f.0002")) << "frame 2 never started";
         ::kill(pid, sig);
@@ -478,7 +461,7 @@ TEST(Interrupts, ASecondSignalStopsAtOnceAndStillLeavesNoTemporary) {
     fs::create_directories(dir.path() / "out");
     std::vector<std::string> args = {kSmear, "render", "scene.toml"};
     args.insert(args.end(), kSlowRender.begin(), kSlowRender.end());
-    const pid_t pid = Start(args, dir.path(), dir.path() / "err.txt");
+    const pid_t pid = test::StartInBackground(args, dir.path(), dir.path() / "err.txt");
     ASSERT_GT(pid, 0);
     ASSERT_TRUE(WaitForFrameStart(dir.path() / "out", "f.0002"));
     ::kill(pid, SIGINT);
@@ -500,7 +483,7 @@ TEST(Interrupts, SigkillLeavesNothingUnderAFinalNameAndResumeCompletes) {
     fs::create_directories(dir.path() / "out");
     std::vector<std::string> args = {kSmear, "render", "scene.toml"};
     args.insert(args.end(), kSlowRender.begin(), kSlowRender.end());
-    const pid_t pid = Start(args, dir.path(), dir.path() / "err.txt");
+    const pid_t pid = test::StartInBackground(args, dir.path(), dir.path() / "err.txt");
     ASSERT_GT(pid, 0);
     ASSERT_TRUE(WaitForFrameStart(dir.path() / "out", "f.0002"));
     ::kill(pid, SIGKILL);

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers for tests that drive the smear binary.
 
+#include <fcntl.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -10,6 +11,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace smear::test {
 
@@ -70,6 +72,27 @@ inline std::string Quote(const std::string& s) {
     std::string q = "'";
     for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
     return q + "'";
+}
+
+// Starts args[0] (a path) with `args` in the background in `cwd`, stderr
+// into `err`, stdout discarded: for tests that signal a running render.
+// Returns the child's pid (waitpid it), or -1 when fork fails.
+inline pid_t StartInBackground(const std::vector<std::string>& args,
+                               const std::filesystem::path& cwd, const std::filesystem::path& err) {
+    const pid_t pid = fork();
+    if (pid == 0) {
+        if (chdir(cwd.c_str()) != 0) _exit(127);
+        const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+        dup2(fd, 2);
+        const int null = open("/dev/null", O_WRONLY);
+        dup2(null, 1);
+        std::vector<char*> argv;
+        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+        argv.push_back(nullptr);
+        execv(argv[0], argv.data());
+        _exit(127);
+    }
+    return pid;
 }
 
 }  // namespace smear::test

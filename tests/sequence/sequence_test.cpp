@@ -261,22 +261,7 @@ struct Child {
 };
 
 Child Start(const std::vector<std::string>& args, const fs::path& cwd, const fs::path& err) {
-    Child c;
-    c.err_path = err.string();
-    c.pid = fork();
-    if (c.pid == 0) {
-        if (chdir(cwd.c_str()) != 0) _exit(127);
-        const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-        dup2(fd, 2);
-        const int null = open("/dev/null", O_WRONLY);
-        dup2(null, 1);
-        std::vector<char*> argv;
-        for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-        argv.push_back(nullptr);
-        execv(argv[0], argv.data());
-        _exit(127);
-    }
-    return c;
+    return {test::StartInBackground(args, cwd, err), err.string()};
 }
 
 bool TempFileIn(const fs::path& folder, const std::string& stem) {
