@@ -29,6 +29,7 @@
 
 #include "anim/trs_channels.h"
 #include "fuzz/fuzz_support.h"
+#include "fuzz/scene_checks.h"
 #include "gltf/importer.h"
 #include "scene/scene.h"
 #include "util/fileloc.h"
@@ -66,10 +67,6 @@ bool IsUnit(const anim::Quat& q) {
     return std::abs(n - 1.0) < kUnitTolerance;
 }
 
-bool IsFinite(const glm::vec3& v) {
-    return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
-
 void CheckDiagnostics(const DiagnosticError& e) {
     if (e.diagnostics().empty()) Fail("DiagnosticError without diagnostics");
     for (const Diagnostic& d : e.diagnostics()) {
@@ -95,35 +92,11 @@ void CheckMaterial(const scene::Material& m, const std::string& what) {
 
 void CheckMesh(const scene::Mesh& mesh, size_t index) {
     const std::string what = fmt::format("mesh {}", index);
-    // Points and lines are skipped, so a mesh may have no triangles at all
-    // (Embree takes an empty mesh); what it has must be whole triangles.
-    if (mesh.indices.size() % 3 != 0) Fail(what + ": index count not a multiple of 3");
-    if (mesh.triangle_materials.size() != mesh.TriangleCount())
-        Fail(what + ": one material per triangle expected");
-    if (mesh.materials.empty()) Fail(what + ": no materials");
-    for (uint32_t i : mesh.indices)
-        if (i >= mesh.positions.size()) Fail(what + ": index out of range");
-    for (int m : mesh.triangle_materials)
-        if (m < 0 || static_cast<size_t>(m) >= mesh.materials.size())
-            Fail(what + ": triangle material out of range");
-    if (!mesh.normals.empty() && mesh.normals.size() != mesh.positions.size())
-        Fail(what + ": normals do not match positions");
-    if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size())
-        Fail(what + ": uvs do not match positions");
+    fuzz::CheckMeshGeometry(mesh, what, /*may_be_empty=*/true);
     for (const glm::vec3& p : mesh.positions)
-        if (!IsFinite(p)) Fail(what + ": non-finite position");
-    for (const glm::vec3& n : mesh.normals)
-        if (!IsFinite(n)) Fail(what + ": non-finite normal");
-    for (const glm::vec2& t : mesh.uvs)
-        if (!std::isfinite(t.x) || !std::isfinite(t.y)) Fail(what + ": non-finite uv");
-    if (!mesh.positions.empty()) {
-        if (!IsFinite(mesh.bounds_lower) || !IsFinite(mesh.bounds_upper))
-            Fail(what + ": non-finite bounds");
-        for (const glm::vec3& p : mesh.positions)
-            if (glm::any(glm::lessThan(p, mesh.bounds_lower)) ||
-                glm::any(glm::greaterThan(p, mesh.bounds_upper)))
-                Fail(what + ": a position outside the bounds");
-    }
+        if (glm::any(glm::lessThan(p, mesh.bounds_lower)) ||
+            glm::any(glm::greaterThan(p, mesh.bounds_upper)))
+            Fail(what + ": a position outside the bounds");
     for (size_t m = 0; m < mesh.materials.size(); ++m)
         CheckMaterial(mesh.materials[m], fmt::format("{} material {}", what, m));
 }

@@ -19,9 +19,14 @@
 
 namespace smear::fuzz {
 
-inline void CheckMesh(const scene::Mesh& mesh, size_t index) {
-    const std::string what = fmt::format("mesh {}", index);
-    if (mesh.indices.empty() || mesh.indices.size() % 3 != 0)
+// What every loaded mesh promises, whoever loaded it. `may_be_empty`: the
+// glTF importer skips points and lines, so its meshes may have no triangles
+// (Embree takes an empty mesh); the OBJ loader refuses a mesh without any.
+inline void CheckMeshGeometry(const scene::Mesh& mesh, const std::string& what, bool may_be_empty) {
+    const auto finite3 = [](const glm::vec3& v) {
+        return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+    };
+    if ((!may_be_empty && mesh.indices.empty()) || mesh.indices.size() % 3 != 0)
         Fail(what + ": index count " + std::to_string(mesh.indices.size()));
     if (mesh.triangle_materials.size() != mesh.TriangleCount())
         Fail(what + ": one material per triangle expected");
@@ -35,17 +40,19 @@ inline void CheckMesh(const scene::Mesh& mesh, size_t index) {
         Fail(what + ": normals do not match positions");
     if (!mesh.uvs.empty() && mesh.uvs.size() != mesh.positions.size())
         Fail(what + ": uvs do not match positions");
-    const auto finite3 = [](const glm::vec3& v) {
-        return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-    };
     for (const glm::vec3& p : mesh.positions)
         if (!finite3(p)) Fail(what + ": non-finite position");
     for (const glm::vec3& n : mesh.normals)
         if (!finite3(n)) Fail(what + ": non-finite normal");
     for (const glm::vec2& t : mesh.uvs)
         if (!std::isfinite(t.x) || !std::isfinite(t.y)) Fail(what + ": non-finite uv");
-    if (!finite3(mesh.bounds_lower) || !finite3(mesh.bounds_upper))
+    if (!mesh.positions.empty() && (!finite3(mesh.bounds_lower) || !finite3(mesh.bounds_upper)))
         Fail(what + ": non-finite bounds");
+}
+
+inline void CheckMesh(const scene::Mesh& mesh, size_t index) {
+    const std::string what = fmt::format("mesh {}", index);
+    CheckMeshGeometry(mesh, what, /*may_be_empty=*/false);
     for (const scene::Material& m : mesh.materials)
         if (!IsFinite(m.color) || !IsFinite(m.emission) || !std::isfinite(m.roughness) ||
             !std::isfinite(m.ior))
