@@ -59,16 +59,7 @@ RunResult Shell(const std::string& command, const TempDir& dir) {
     const fs::path err = dir.path() / "stderr.txt";
     const std::string line = "cd " + Quote(dir.path().string()) + " && SMEAR=" + Quote(kSmear) +
                              " && (" + command + ") 2>" + Quote(err.string());
-    RunResult result;
-    FILE* pipe = ::popen(line.c_str(), "r");
-    if (!pipe) return result;
-    char buffer[4096];
-    size_t n;
-    while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.out.append(buffer, n);
-    const int status = ::pclose(pipe);
-    result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    result.err = test::ReadFile(err);
-    return result;
+    return test::RunCommandLine(line, err);
 }
 
 RunResult Smear(const std::string& args, const TempDir& dir) {

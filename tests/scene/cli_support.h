@@ -51,11 +51,9 @@ private:
     std::filesystem::path path_;
 };
 
-// Runs `smear ARGS` (ARGS already shell-quoted) and captures both streams.
-inline RunResult RunSmear(const std::string& args, const TempDir& dir) {
-    const std::filesystem::path err_file = dir.path() / "stderr.txt";
-    const std::string command =
-        std::string(SMEAR_BINARY_DIR) + "/bin/smear " + args + " 2>" + err_file.string();
+// Runs a shell command line that sends its stderr to `err_file`, capturing
+// stdout, the exit code and then that file.
+inline RunResult RunCommandLine(const std::string& command, const std::filesystem::path& err_file) {
     RunResult result;
     FILE* pipe = ::popen(command.c_str(), "r");
     if (!pipe) return result;
@@ -66,6 +64,13 @@ inline RunResult RunSmear(const std::string& args, const TempDir& dir) {
     result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     result.err = ReadFile(err_file);
     return result;
+}
+
+// Runs `smear ARGS` (ARGS already shell-quoted) and captures both streams.
+inline RunResult RunSmear(const std::string& args, const TempDir& dir) {
+    const std::filesystem::path err_file = dir.path() / "stderr.txt";
+    return RunCommandLine(
+        std::string(SMEAR_BINARY_DIR) + "/bin/smear " + args + " 2>" + err_file.string(), err_file);
 }
 
 inline std::string Quote(const std::string& s) {

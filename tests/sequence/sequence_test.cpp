@@ -69,16 +69,7 @@ protected:
         const fs::path err_file = dir_.path() / "stderr.txt";
         const std::string command = "cd " + Quote(dir_.path().string()) + " && " + env + " " +
                                     Quote(kSmear) + " " + args + " 2>" + Quote(err_file.string());
-        RunResult result;
-        FILE* pipe = ::popen(command.c_str(), "r");
-        if (!pipe) return result;
-        char buffer[4096];
-        size_t n;
-        while ((n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0) result.out.append(buffer, n);
-        const int status = ::pclose(pipe);
-        result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-        result.err = test::ReadFile(err_file);
-        return result;
+        return test::RunCommandLine(command, err_file);
     }
 
     fs::path Path(const std::string& name) const { return dir_.path() / name; }
