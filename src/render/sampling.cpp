@@ -118,15 +118,22 @@ uint32_t FastOwenScramble(uint32_t v, uint32_t seed) {
 
 namespace {
 // PermutationElement's body, inlined into the sampler's hot path.
-inline __attribute__((always_inline)) uint32_t Permute(uint32_t i, uint32_t n, uint32_t seed) {
-    // Kensler, "Correlated Multi-Jittered Sampling" (2013): a hash that is a
-    // bijection on [0, 2^k), cycle-walked until it lands in [0, n).
+// The smallest 2^k - 1 >= n - 1: the domain Permute's hash is a bijection on.
+constexpr uint32_t PermutationMask(uint32_t n) {
     uint32_t w = n - 1;
     w |= w >> 1;
     w |= w >> 2;
     w |= w >> 4;
     w |= w >> 8;
     w |= w >> 16;
+    return w;
+}
+
+// w = PermutationMask(n), passed in so the Sampler computes it once.
+inline __attribute__((always_inline)) uint32_t Permute(uint32_t i, uint32_t n, uint32_t w,
+                                                       uint32_t seed) {
+    // Kensler, "Correlated Multi-Jittered Sampling" (2013): a hash that is a
+    // bijection on [0, 2^k), cycle-walked until it lands in [0, n).
     do {
         i ^= seed;
         i *= 0xe170893du;
@@ -153,13 +160,14 @@ inline __attribute__((always_inline)) uint32_t Permute(uint32_t i, uint32_t n, u
 }  // namespace
 
 uint32_t PermutationElement(uint32_t i, uint32_t n, uint32_t seed) {
-    return Permute(i, n, seed);
+    return Permute(i, n, PermutationMask(n), seed);
 }
 
 Sampler::Sampler(uint64_t seed, int frame, int samples_per_pixel)
     : frame_seed_(HashCombine(HashCombine(kTagFrame, seed),
                               static_cast<uint64_t>(static_cast<int64_t>(frame)))),
-      samples_per_pixel_(samples_per_pixel) {
+      samples_per_pixel_(samples_per_pixel),
+      permutation_mask_(PermutationMask(static_cast<uint32_t>(std::max(samples_per_pixel, 1)))) {
     if (samples_per_pixel < 1)
         throw std::invalid_argument("Sampler: samples_per_pixel must be >= 1, got " +
                                     std::to_string(samples_per_pixel));
@@ -183,7 +191,7 @@ void Sampler::StartPixelSample(int x, int y, int sample_index) {
 uint64_t Sampler::DimensionHash(int dimension) {
     if (dimension >= kLowDiscrepancyDimensions)
         return HashCombine(pixel_hash_, static_cast<uint64_t>(dimension));
-    const uint32_t bit = 1u << dimension;
+    const uint64_t bit = uint64_t{1} << dimension;
     if (!(dimension_hash_valid_ & bit)) {
         const uint64_t h = HashCombine(pixel_hash_, static_cast<uint64_t>(dimension));
         dimension_hash_[dimension] = h;
@@ -197,8 +205,9 @@ uint32_t Sampler::PermutedIndex(uint64_t hash) const {
     // Indices beyond spp continue the sequence block by block, each block permuted alike.
     uint32_t n = static_cast<uint32_t>(samples_per_pixel_);
     uint32_t i = static_cast<uint32_t>(sample_index_);
-    if (i < n) return Permute(i, n, static_cast<uint32_t>(hash));  // no division
-    return (i / n) * n + Permute(i % n, n, static_cast<uint32_t>(hash));
+    const uint32_t seed = static_cast<uint32_t>(hash);
+    if (i < n) return Permute(i, n, permutation_mask_, seed);  // no division
+    return (i / n) * n + Permute(i % n, n, permutation_mask_, seed);
 }
 
 double Sampler::HashedUniform(int dimension) {

@@ -42,8 +42,10 @@ uint64_t HashCombine(uint64_t h, uint64_t v);
 // Dimensions >= kLowDiscrepancyDimensions are independent hashed uniforms.
 class Sampler {
 public:
-    // The integrator's layout covers two bounces' worth of 2-D samples.
-    static constexpr int kLowDiscrepancyDimensions = 16;
+    // The camera's 3 dimensions and 7 per bounce (integrator.cpp) for 8
+    // bounces: deeper paths carry so little of the image that i.i.d. values
+    // cost nothing visible there.
+    static constexpr int kLowDiscrepancyDimensions = 64;
 
     Sampler(uint64_t seed, int frame, int samples_per_pixel);
     void StartPixelSample(int x, int y, int sample_index);  // dimension counter -> 0
@@ -62,14 +64,15 @@ private:
 
     uint64_t frame_seed_ = 0;  // hash of (seed, frame)
     int samples_per_pixel_ = 1;
-    uint64_t pixel_hash_ = 0;  // hash of (seed, frame, x, y)
+    uint32_t permutation_mask_ = 0;  // of [0, samples_per_pixel_), for PermutedIndex
+    uint64_t pixel_hash_ = 0;        // hash of (seed, frame, x, y)
     int sample_index_ = 0;
     int dimension_ = 0;
     // Caches of values that depend on the pixel (or the pixel sample) only, so
     // a pixel's spp samples hash them once: they never change the values.
     int pixel_x_ = 0, pixel_y_ = 0;
     bool pixel_valid_ = false;
-    uint32_t dimension_hash_valid_ = 0;  // bit d: dimension_hash_[d] is current
+    uint64_t dimension_hash_valid_ = 0;  // bit d: dimension_hash_[d] is current
     uint64_t dimension_hash_[kLowDiscrepancyDimensions] = {};
     uint32_t second_axis_seed_[kLowDiscrepancyDimensions] = {};  // Get2D's y scramble seed
     bool sample_hash_valid_ = false;
