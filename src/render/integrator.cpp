@@ -7,8 +7,12 @@
 namespace smear::render {
 namespace {
 
-bool IsBlack(const glm::dvec3& c) { return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0; }
-double MaxComponent(const glm::dvec3& c) { return std::max({c.x, c.y, c.z}); }
+bool IsBlack(const glm::dvec3& c) {
+    return c.x <= 0.0 && c.y <= 0.0 && c.z <= 0.0;
+}
+double MaxComponent(const glm::dvec3& c) {
+    return std::max({c.x, c.y, c.z});
+}
 
 // The per-bounce dimension layout (sampling.h), read in any order.
 constexpr int kLightChoice = 0, kLightPosition = 1, kLobe = 3, kBsdfDirection = 4, kRoulette = 6,
@@ -36,7 +40,8 @@ scene::Material DefaultMaterial() {
 
 MaterialTable::MaterialTable(const scene::Scene& scene)
     : scene_(&scene), fallback_(Bsdf::FromMaterial(DefaultMaterial())) {
-    for (const scene::Material& m : scene.materials) scene_materials_.push_back(Bsdf::FromMaterial(m));
+    for (const scene::Material& m : scene.materials)
+        scene_materials_.push_back(Bsdf::FromMaterial(m));
     for (const scene::Mesh& mesh : scene.meshes) {
         std::vector<Bsdf> bsdfs;
         for (const scene::Material& m : mesh.materials) bsdfs.push_back(Bsdf::FromMaterial(m));
@@ -130,8 +135,9 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
 
         // Every bounce owns the same kDimensionsPerBounce dimensions whatever
         // happens below. A value depends on its dimension only, so those this
-        // bounce does not use (the last vertex's, NEE without lights, the lobe
-        // choice of a single-lobe BSDF, roulette before it starts) are skipped,
+        // bounce does not use (the last vertex's, NEE without lights, the light
+        // choice with one light, the lobe choice of a single-lobe BSDF,
+        // roulette before it starts or when it cannot end the path) are skipped,
         // not drawn: the values used are the same.
         const BounceDimensions u{sampler, bounce_dimension};
         bounce_dimension += kDimensionsPerBounce;
@@ -147,8 +153,9 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         const glm::dvec3& ng = hit->geometric_normal;
 
         if (!bsdf.IsDelta() && !lights_->empty()) {
+            const double u_choice = lights_->ChoosesALight() ? u.Get1D(kLightChoice) : 0.0;
             const std::optional<LightSample> ls =
-                lights_->Sample(p, u.Get1D(kLightChoice), u.Get2D(kLightPosition));
+                lights_->Sample(p, u_choice, u.Get2D(kLightPosition));
             if (ls && ls->pdf > 0.0 && !IsBlack(ls->radiance)) {
                 const glm::dvec3 wi = frame.ToLocal(ls->wi);
                 const glm::dvec3 f = bsdf.Evaluate(wo, wi) * std::abs(wi.z);
@@ -184,9 +191,11 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
             // The square root (as Cycles) ends dim paths less eagerly than
             // max(beta) would: beta is renormalised by every survival, so
             // max(beta) kills at each vertex with probability 1 - albedo.
-            const double survive = std::min(1.0, std::sqrt(MaxComponent(beta)));
-            if (!(u.Get1D(kRoulette) < survive)) break;
-            beta /= survive;
+            const double survive = std::sqrt(MaxComponent(beta));
+            if (survive < 1.0) {
+                if (!(u.Get1D(kRoulette) < survive)) break;
+                beta /= survive;
+            }
         }
     }
     return result;

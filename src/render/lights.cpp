@@ -179,10 +179,10 @@ LightSet::LightSet(const std::vector<scene::Light>& lights) {
                     image::Image decoded;
                     try {
                         decoded = image::ReadFirstImagePart(l.map_path);
-                    } catch (const std::exception& e) {
+                    } catch (const std::exception& error) {
                         throw std::runtime_error(
                             fmt::format("{}environment map \"{}\" cannot be read: {}", where,
-                                        l.map_path, e.what()));
+                                        l.map_path, error.what()));
                     }
                     const int w = decoded.width, h = decoded.height, nch = decoded.num_channels();
                     if (w < 1 || h < 1 || nch < 1)
@@ -251,7 +251,14 @@ LightSet::LightSet(const std::vector<scene::Light>& lights) {
                 : (infinite_total > 0.0 ? infinite_share * weights[k] / infinite_total : 0.0);
         entries_[k].select_pdf = p;
         select_cdf_[k + 1] = select_cdf_[k] + p;
+        if (p > 0.0) ++choosable_lights_;
     }
+    for (const Entry& e : entries_) {
+        if (e.type == scene::Light::Type::Sphere)
+            spheres_.push_back({e.position, e.radius, e.radiance, e.index});
+        if (e.type == scene::Light::Type::Directional && !e.is_delta) escaped_is_constant_ = false;
+    }
+    if (env_map_) escaped_is_constant_ = false;
 }
 
 bool LightSet::empty() const {
@@ -272,6 +279,9 @@ glm::dvec3 LightSet::EnvironmentRadiance(const glm::dvec3& d) const {
 }
 
 glm::dvec3 LightSet::Escaped(const glm::dvec3& d_in) const {
+    // Every escaping ray asks, and most scenes' answer needs no direction.
+    if (escaped_is_constant_)
+        return environment_ >= 0 ? entries_[environment_].radiance : glm::dvec3(0.0);
     const glm::dvec3 d = glm::normalize(d_in);
     glm::dvec3 L = EnvironmentRadiance(d);
     for (const Entry& e : entries_)
@@ -381,8 +391,7 @@ std::optional<LightSample> LightSet::Sample(const glm::dvec3& p, double u_choice
 std::optional<LightHit> LightSet::IntersectSpheres(const glm::dvec3& o, const glm::dvec3& d,
                                                    double t_max) const {
     std::optional<LightHit> best;
-    for (const Entry& e : entries_) {
-        if (e.type != scene::Light::Type::Sphere) continue;
+    for (const Sphere& e : spheres_) {
         double limit = best ? best->distance : t_max;
         if (auto t = IntersectSphere(o, d, e.position, e.radius, limit))
             best = LightHit{*t, e.radiance, e.index};

@@ -67,6 +67,9 @@ public:
     // directional angle outside [0, pi), a zero direction, more than one environment.
     explicit LightSet(const std::vector<scene::Light>& lights);
     bool empty() const;  // no light that can be sampled (none, or all emit nothing)
+    // More than one light can be chosen: Sample() reads u_choice only then, so
+    // callers may skip drawing it otherwise.
+    bool ChoosesALight() const { return choosable_lights_ > 1; }
     // Chooses a light (probability proportional to an estimate of its power) and samples it.
     // nullopt when the set is empty or nothing arrives along the sampled direction.
     std::optional<LightSample> Sample(const glm::dvec3& p, double u_choice, glm::dvec2 u) const;
@@ -111,9 +114,20 @@ private:
     double EntryPdf(const Entry& e, const glm::dvec3& p, const glm::dvec3& wi) const;
     glm::dvec3 EnvironmentRadiance(const glm::dvec3& d) const;
 
+    // The sphere lights again, packed: every ray tests them (IntersectSpheres).
+    struct Sphere {
+        glm::dvec3 position;
+        double radius;
+        glm::dvec3 radiance;
+        int index;
+    };
+
     std::vector<Entry> entries_;
-    std::vector<double> select_cdf_;  // over entries_, size entries_.size() + 1
-    int environment_ = -1;            // into entries_
+    std::vector<Sphere> spheres_;
+    int choosable_lights_ = 0;         // entries with select_pdf > 0
+    bool escaped_is_constant_ = true;  // no map, no directional light with a disc
+    std::vector<double> select_cdf_;   // over entries_, size entries_.size() + 1
+    int environment_ = -1;             // into entries_
     std::optional<EnvironmentMap> env_map_;
 };
 
