@@ -3,8 +3,6 @@
 // the repository's meshes copied into it (so seeds from scenes/ load their
 // meshes), and the checks that turn a silent bad value into a crash report.
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -14,6 +12,7 @@
 #include <string_view>
 
 #include "anim/transform.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::fuzz {
 
@@ -38,11 +37,11 @@ inline bool IsFinite(const anim::Transform& t) {
 // -fork and -jobs modes run several), holding meshes/ with the repository's
 // OBJ and MTL files plus the two the broken-scene tests use. Removed at exit.
 inline const std::filesystem::path& ScratchDir() {
-    static const std::filesystem::path dir = [] {
+    static const test::TempDir dir = [] {
         namespace fs = std::filesystem;
-        const fs::path d = fs::temp_directory_path() / ("smear_fuzz_" + std::to_string(::getpid()));
-        fs::create_directories(d / "meshes");
+        test::TempDir d("fuzz");
         std::error_code ec;
+        fs::create_directories(d / "meshes", ec);
         for (const auto& entry :
              fs::directory_iterator(fs::path(SMEAR_SOURCE_DIR) / "scenes" / "meshes", ec)) {
             const std::string ext = entry.path().extension().string();
@@ -50,15 +49,11 @@ inline const std::filesystem::path& ScratchDir() {
                 fs::copy_file(entry.path(), d / "meshes" / entry.path().filename(),
                               fs::copy_options::overwrite_existing, ec);
         }
-        std::ofstream(d / "meshes" / "tri.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-        std::ofstream(d / "meshes" / "empty.obj") << "v 0 0 0\n";
-        std::atexit([] {
-            std::error_code ignored;
-            std::filesystem::remove_all(ScratchDir(), ignored);
-        });
+        d.Write("meshes/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+        d.Write("meshes/empty.obj", "v 0 0 0\n");
         return d;
     }();
-    return dir;
+    return dir.path();
 }
 
 inline void WriteFile(const std::filesystem::path& path, std::string_view bytes) {

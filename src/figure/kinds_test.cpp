@@ -19,6 +19,7 @@
 #include "figure/speed_figure.h"
 #include "figure/test_support.h"
 #include "scene/loader.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::figure {
 namespace {
@@ -26,7 +27,6 @@ namespace {
 using testing::CountOccurrences;
 using testing::ReadFile;
 using testing::SvgFill;
-using testing::TempDir;
 
 constexpr double kDegrees = 180.0 / std::numbers::pi;
 
@@ -54,12 +54,10 @@ size_t CountMarks(const Drawing& d, const std::string& id) {
 
 // Writes the figure as SVG and returns the file's text.
 std::string RenderSvg(const Figure& figure, Drawing* drawing, const std::string& name) {
-    const std::filesystem::path dir = TempDir(name);
+    const test::TempDir dir("figure_" + name);
     const std::filesystem::path file = dir / (name + ".svg");
     *drawing = WriteFigure(figure, file.string());
-    std::string svg = ReadFile(file);
-    std::filesystem::remove_all(dir);
-    return svg;
+    return ReadFile(file);
 }
 
 // ---------------------------------------------------------------- arclength

@@ -7,6 +7,7 @@
 
 #include "figure/canvas.h"
 #include "figure/test_support.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::figure {
 namespace {
@@ -15,7 +16,6 @@ using testing::CountOccurrences;
 using testing::FixedMeasure;
 using testing::ReadFile;
 using testing::SvgFill;
-using testing::TempDir;
 
 TEST(NiceTicks, StepsAreOneTwoOrFiveTimesAPowerOfTen) {
     struct Case {
@@ -193,7 +193,7 @@ TEST(Canvas, OutputFormatFollowsTheExtension) {
 }
 
 TEST(Canvas, WritesOneSvgPathPerFilledMarkAndEveryFormat) {
-    const std::filesystem::path dir = TempDir("canvas");
+    const test::TempDir dir("figure_canvas");
     const Figure f = TwoPanelFigure();
     const Drawing d = WriteFigure(f, (dir / "f.svg").string());
     const std::string svg = ReadFile(dir / "f.svg");
@@ -224,10 +224,9 @@ TEST(Canvas, WritesOneSvgPathPerFilledMarkAndEveryFormat) {
     EXPECT_EQ(ReadFile(dir / "f.png"), png);
     // Written through a temporary renamed into place: nothing else is left.
     size_t files = 0;
-    for (const auto& entry : std::filesystem::directory_iterator(dir))
+    for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
         files += entry.is_regular_file();
     EXPECT_EQ(files, 3u);
-    std::filesystem::remove_all(dir);
 }
 
 TEST(CairoText, IsSetInDejaVuSansFromFontsDejavuCore) {

@@ -17,12 +17,12 @@
 #include "figure/strobe_figure.h"
 #include "figure/test_support.h"
 #include "scene/loader.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::figure {
 namespace {
 
 using testing::FixedMeasure;
-using testing::TempDir;
 
 TEST(NiceFloor, LargestOneTwoOrFiveTimesAPowerOfTenNotAbove) {
     const struct {
@@ -124,7 +124,7 @@ TEST(ImagesAndArrows, CairoPaintsImagePixelsInRgbOrder) {
     auto rgb =
         std::make_shared<std::vector<uint8_t>>(std::vector<uint8_t>{250, 20, 10, 5, 30, 240});
     d.images.push_back({{0.0, 0.0, 100.0, 50.0}, 2, 1, rgb, "two"});
-    const std::filesystem::path dir = TempDir("image_png");
+    const test::TempDir dir("figure_image_png");
     const std::string file = (dir / "two.png").string();
     WriteDrawing(d, file, CanvasOptions{72.0});
     cairo_surface_t* s = cairo_image_surface_create_from_png(file.c_str());
@@ -140,7 +140,6 @@ TEST(ImagesAndArrows, CairoPaintsImagePixelsInRgbOrder) {
     EXPECT_EQ(pixel(5, 25), glm::ivec3(250, 20, 10));
     EXPECT_EQ(pixel(95, 25), glm::ivec3(5, 30, 240));
     cairo_surface_destroy(s);
-    std::filesystem::remove_all(dir);
 }
 
 // A cube crossing the view left to right at 2 m/s, 5 m in front of a still

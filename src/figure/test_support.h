@@ -3,7 +3,6 @@
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
 
@@ -43,15 +42,6 @@ inline size_t CountOccurrences(const std::string& text, const std::string& needl
 inline std::string SvgFill(const Color& c) {
     auto pct = [](double v) { return std::to_string(static_cast<int>(v * 100.0 + 0.5)); };
     return "fill-rule:nonzero;fill:rgb(" + pct(c.r) + "%," + pct(c.g) + "%," + pct(c.b) + "%)";
-}
-
-// A fresh folder under the system temp dir for one test's files.
-inline std::filesystem::path TempDir(const std::string& name) {
-    const std::filesystem::path dir =
-        std::filesystem::temp_directory_path() /
-        ("smear_figure_" + name + "_" + std::to_string(std::random_device{}()));
-    std::filesystem::create_directories(dir);
-    return dir;
 }
 
 }  // namespace smear::figure::testing

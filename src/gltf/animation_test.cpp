@@ -22,7 +22,6 @@ using testing::Container;
 using testing::GltfBuilder;
 using testing::json;
 using testing::Load;
-using testing::TempFolder;
 
 // Both sides evaluate the same cubic or slerp in double precision from the same
 // float32 inputs; they differ only in the order of operations, a few ulps of
@@ -330,7 +329,7 @@ TEST(Hierarchy, ChildComposesWithItsAnimatedParentAtEveryTime) {
                  b.AddFloats({0, 0, 0, 1, 0, 0.7071068f, 0, 0.7071068f}, "VEC4"), "LINEAR");
     b.AddChannel(0, child, "translation", {0.0f, 1.0f}, b.AddFloats({1, 0, 0, 3, 0, 0}, "VEC3"),
                  "LINEAR");
-    TempFolder dir;
+    const test::TempDir dir("gltf_animation");
     testing::WriteText(dir / "h.gltf", b.Gltf());
     testing::WriteText(dir / "scene.toml",
                        "[camera]\nposition = [0, 0, 5]\n[[import]]\ngltf = \"h.gltf\"\n");
@@ -401,7 +400,7 @@ TEST(AnimationChoice, ByNameByIndexAndTheFirstByDefault) {
 
 TEST(AnimationChoice, TimeRangeBecomesTheFrameRange) {
     const GltfBuilder b = TwoAnimations();
-    TempFolder dir;
+    const test::TempDir dir("gltf_animation");
     testing::WriteText(dir / "a.gltf", b.Gltf());
     testing::WriteText(dir / "scene.toml",
                        "[render]\nfps = 10\n[camera]\nposition = [0, 0, 5]\n"

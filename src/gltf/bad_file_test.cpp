@@ -16,7 +16,6 @@ namespace {
 
 using testing::GltfBuilder;
 using testing::json;
-using testing::TempFolder;
 
 // A valid file to break: one indexed triangle on node 0 ("tri"), one LINEAR
 // rotation channel (accessors: 0 positions, 1 indices, 2 rotations, 3 times;
@@ -39,7 +38,7 @@ GltfBuilder Valid() {
 
 // The importer's message for `bytes` saved as `name`, or "" when it imports.
 std::string ErrorFor(const std::vector<uint8_t>& bytes, const std::string& name) {
-    TempFolder dir;
+    const test::TempDir dir("gltf_bad_file");
     testing::WriteBytes(dir / name, bytes);
     try {
         ImportGltf((dir / name).string(), name);
@@ -359,7 +358,7 @@ TEST(BadFiles, NotGltfAtAll) {
         const std::string message = ErrorFor(Bytes(text), "file.gltf");
         EXPECT_NE(message.find("file.gltf: error:"), std::string::npos) << text << ": " << message;
     }
-    TempFolder dir;
+    const test::TempDir dir("gltf_bad_file");
     try {
         ImportGltf((dir / "absent.gltf").string(), "absent.gltf");
         FAIL() << "a missing file must not import";

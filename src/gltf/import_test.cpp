@@ -19,7 +19,6 @@ using testing::Container;
 using testing::GltfBuilder;
 using testing::json;
 using testing::Load;
-using testing::TempFolder;
 
 // Quantities here pass through float32 (positions, factors) or are computed
 // in double from such values; 1e-6 is a few float ulps at magnitudes near 1.
@@ -377,7 +376,7 @@ TEST(Cameras, PerspectiveCameraRidesItsAnimatedNodeChain) {
     const int rig = b.AddNode({{"name", "rig"}, {"children", {cam}}});
     b.AddChannel(0, rig, "rotation", {0.0f, 1.0f},
                  b.AddFloats({0, 0, 0, 1, 0, 0.7071068f, 0, 0.7071068f}, "VEC4"), "LINEAR");
-    TempFolder dir;
+    const test::TempDir dir("gltf_import");
     testing::WriteText(dir / "c.gltf", b.Gltf());
     testing::WriteText(dir / "scene.toml",
                        "[render]\nwidth = 200\n[[import]]\ngltf = \"c.gltf\"\n");
@@ -403,7 +402,7 @@ TEST(Cameras, SceneCameraTableOverridesTheImportedCamera) {
     b.doc()["cameras"] = {
         {{"type", "perspective"}, {"perspective", {{"yfov", 0.5}, {"znear", 0.1}}}}};
     b.AddNode({{"name", "Cam"}, {"camera", 0}});
-    TempFolder dir;
+    const test::TempDir dir("gltf_import");
     testing::WriteText(dir / "c.gltf", b.Gltf());
     testing::WriteText(dir / "scene.toml",
                        "[camera]\nfov_deg = 30\nposition = [0, 0, 9]\n"
@@ -452,7 +451,7 @@ TEST(Lights, PunctualLightsBecomeSmearLights) {
 // The [[import]] table in a scene file.
 
 struct SceneFiles {
-    TempFolder dir;
+    const test::TempDir dir{"gltf_import"};
     std::string Write(const std::string& toml) {
         testing::WriteText(dir / "scene.toml", toml);
         return (dir / "scene.toml").string();
@@ -628,7 +627,7 @@ TEST(ImportTable, ExternalBuffersAreReadAndListedAsSources) {
     b.AddTriangleMesh({0, 0, 0, 1, 0, 0, 0, 1, 0});
     b.AddNode({{"mesh", 0}});
     b.external_buffer = "my%20data.bin";  // §2.8: URIs are percent-encoded
-    TempFolder dir;
+    const test::TempDir dir("gltf_import");
     testing::WriteBytes(dir / "my data.bin", b.bin());
     testing::WriteText(dir / "e.gltf", b.Gltf());
     const Import i = ImportGltf((dir / "e.gltf").string(), "e.gltf");

@@ -13,7 +13,7 @@ namespace {
 
 using testing::GltfBuilder;
 
-std::string HashWithTranslationEnd(const testing::TempFolder& dir, float x) {
+std::string HashWithTranslationEnd(const test::TempDir& dir, float x) {
     GltfBuilder b;
     const int node = b.AddNode({{"name", "n"}});
     b.AddChannel(0, node, "translation", {0.0f, 1.0f}, b.AddFloats({0, 0, 0, x, 0, 0}, "VEC3"),
@@ -24,7 +24,7 @@ std::string HashWithTranslationEnd(const testing::TempFolder& dir, float x) {
 }
 
 TEST(ResumeHash, ChangesWhenOnlyTheGltfFileChanges) {
-    testing::TempFolder dir;
+    const test::TempDir dir("gltf_resume_hash");
     testing::WriteText(dir / "scene.toml",
                        "[camera]\nposition = [0, 0, 5]\n[[import]]\ngltf = \"shot.glb\"\n");
     const std::string a = HashWithTranslationEnd(dir, 1.0f);

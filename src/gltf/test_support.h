@@ -3,19 +3,17 @@
 // binary buffer, saved as .gltf with a base64 data URI or as .glb. Each test
 // builds exactly the file it needs, so what is in the file is in the test.
 
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "gltf/importer.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::gltf::testing {
 
@@ -175,33 +173,12 @@ inline void WriteText(const std::filesystem::path& path, const std::string& text
     std::ofstream(path, std::ios::trunc) << text;
 }
 
-class TempFolder {
-public:
-    TempFolder() {
-        std::random_device rd;
-        path_ = std::filesystem::temp_directory_path() /
-                ("smear_gltf_test_" + std::to_string(::getpid()) + "_" + std::to_string(rd()));
-        std::filesystem::create_directories(path_);
-    }
-    ~TempFolder() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    TempFolder(const TempFolder&) = delete;
-    TempFolder& operator=(const TempFolder&) = delete;
-    std::filesystem::path operator/(const std::string& name) const { return path_ / name; }
-    const std::filesystem::path& path() const { return path_; }
-
-private:
-    std::filesystem::path path_;
-};
-
 enum class Container { Gltf, Glb };
 
 // Writes the file into a fresh folder and imports it; messages name it
 // "file.gltf" or "file.glb".
 inline Import Load(const GltfBuilder& b, Container container, const ImportOptions& options = {}) {
-    TempFolder dir;
+    const test::TempDir dir("gltf_load");
     const std::string name = container == Container::Gltf ? "file.gltf" : "file.glb";
     if (container == Container::Gltf)
         WriteText(dir / name, b.Gltf());

@@ -5,7 +5,6 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <cstring>
@@ -20,20 +19,12 @@
 #include "image/exr_output.h"
 #include "image/image_io.h"
 #include "image/oiio_plugin.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::image {
 namespace {
 
 namespace fs = std::filesystem;
-
-fs::path TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    fs::path dir = fs::temp_directory_path() / (std::string("smear_exr_compat_") + info->name() +
-                                                "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
 
 // ---- The OpenImageIO writers smear used before (exr_output.cpp, image_io.cpp).
 
@@ -228,7 +219,7 @@ ExrFrame RichFrame() {
 }
 
 TEST(ExrCompat, RenderedFrameLooksToOiioAsItDidWhenOiioWroteIt) {
-    const fs::path dir = TempDir();
+    const test::TempDir dir("exr_compat");
     for (const char* compression : {"zip", "piz", "none"}) {
         SCOPED_TRACE(compression);
         ExrFrame frame = RichFrame();
@@ -258,7 +249,7 @@ std::vector<Image> DiffLikeParts(bool named) {
 }
 
 TEST(ExrCompat, FloatExrLooksToOiioAsItDidWhenOiioWroteIt) {
-    const fs::path dir = TempDir();
+    const test::TempDir dir("exr_compat");
     for (const bool named : {true, false}) {
         SCOPED_TRACE(named ? "named parts" : "unnamed parts");
         const std::vector<Image> parts = DiffLikeParts(named);
@@ -278,7 +269,7 @@ TEST(ExrCompat, FloatExrLooksToOiioAsItDidWhenOiioWroteIt) {
 // first per layer, X Y Z in a vector layer), part names, pixels, and the
 // attribute text smear reads (spp, smear/frame, smear/hash).
 TEST(ExrCompat, ReaderAgreesWithOiio) {
-    const fs::path dir = TempDir();
+    const test::TempDir dir("exr_compat");
     const std::string path = (dir / "frame.exr").string();
     ExrFrame frame = RichFrame();
     for (const char* name : {"foo", "P.X", "P.Y", "beauty.Alpha", "beauty.Red", "beauty.Blue",
@@ -321,7 +312,7 @@ TEST(ExrCompat, ReaderAgreesWithOiio) {
 // A format only OpenImageIO reads goes through the plugin, and decodes as
 // OpenImageIO decodes it.
 TEST(ExrCompat, NonExrImagesLoadThroughThePlugin) {
-    const fs::path dir = TempDir();
+    const test::TempDir dir("exr_compat");
     // Powers of two are exact in Radiance's shared-exponent RGBE.
     const std::vector<float> rgb = {0.5f, 1.0f, 2.0f, 4.0f, 0.25f, 8.0f,
                                     1.0f, 1.0f, 1.0f, 0.0f, 0.0f,  0.0f};

@@ -1,12 +1,12 @@
 #include "image/frame_status.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 
 #include "image/exr_output.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::image {
 namespace {
@@ -14,12 +14,6 @@ namespace fs = std::filesystem;
 
 class FrameStatusTest : public ::testing::Test {
 protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() / ("smear_frame_status_" + std::to_string(::getpid()));
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-
     // A 4x2 frame as smear writes them: colour plus the two attributes the check reads.
     std::string WriteFrame(const std::string& name, int frame, const std::string& hash) {
         ExrFrame f;
@@ -33,7 +27,7 @@ protected:
         WriteExrAtomic(path, f);
         return path;
     }
-    fs::path dir_;
+    test::TempDir dir_{"frame_status"};
 };
 
 TEST_F(FrameStatusTest, EachStateIsRecognised) {

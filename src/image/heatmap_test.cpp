@@ -2,11 +2,12 @@
 
 #include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <vector>
+
+#include "util/test_temp_dir.h"
 
 namespace smear::image {
 namespace {
@@ -29,8 +30,8 @@ TEST(Inferno, EndpointsAreMatplotlibsAndLuminanceRises) {
 }
 
 TEST(Heatmap, PngHasTheDocumentedSizeAndColours) {
-    const auto path = std::filesystem::temp_directory_path() /
-                      ("smear_heatmap_test_" + std::to_string(::getpid()) + ".png");
+    const test::TempDir dir("heatmap");
+    const auto path = dir / "heatmap.png";
     constexpr int W = 40, H = 30;
     std::vector<float> errors(W * H, 0.0f);
     errors[0] = 2.0f;           // the maximum: top of the scale
@@ -62,7 +63,6 @@ TEST(Heatmap, PngHasTheDocumentedSizeAndColours) {
     for (int y = 0; y < spec.height; ++y)
         for (int x = W; x < spec.width; ++x) coloured += rgb(x, y) != rgb(W, 0) ? 1 : 0;
     EXPECT_GT(coloured, 16 * 100);  // at least the 16-px-wide bar over most of its height
-    std::filesystem::remove(path);
 }
 
 }  // namespace

@@ -1,27 +1,17 @@
 #include "image/image_io.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <random>
 
+#include "util/test_temp_dir.h"
+
 namespace smear::image {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh directory per test so parallel ctest runs never share files.
-fs::path TempDir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    fs::path dir =
-        fs::temp_directory_path() / (std::string("smear_image_io_") + info->test_suite_name() +
-                                     "_" + info->name() + "_" + std::to_string(::getpid()));
-    fs::remove_all(dir);
-    fs::create_directories(dir);
-    return dir;
-}
 
 Image Random(int w, int h, std::vector<std::string> channels, std::uint64_t seed) {
     Image image = MakeImage(w, h, std::move(channels));
@@ -32,7 +22,8 @@ Image Random(int w, int h, std::vector<std::string> channels, std::uint64_t seed
 }
 
 TEST(ImageIo, MultiPartRoundTripKeepsNamesChannelsAttributesAndPixels) {
-    const fs::path path = TempDir() / "parts.exr";
+    const test::TempDir dir("image_io_parts");
+    const fs::path path = dir / "parts.exr";
     Image beauty = Random(7, 5, {"R", "G", "B", "A", "R.variance"}, 1);
     beauty.part_name = "beauty";
     beauty.attributes["spp"] = "64";
@@ -59,7 +50,7 @@ TEST(ImageIo, MultiPartRoundTripKeepsNamesChannelsAttributesAndPixels) {
 }
 
 TEST(ImageIo, BadFilesNameTheFileAndSayWhatIsWrong) {
-    const fs::path dir = TempDir();
+    const test::TempDir dir("image_io_bad_files");
     const fs::path good = dir / "good.exr";
     WriteFloatExr(good.string(), std::vector<Image>{Random(64, 64, {"R", "G", "B"}, 3)});
 
@@ -80,7 +71,7 @@ TEST(ImageIo, BadFilesNameTheFileAndSayWhatIsWrong) {
         ReadLimits limits;
     } cases[] = {
         {dir / "missing.exr", "no such file", {}},
-        {dir, "is a directory", {}},
+        {dir.path(), "is a directory", {}},
         {truncated, "", {}},
         {garbage, "", {}},
         // 64x64x3 floats = 48 KB is over a 0 MB limit.

@@ -1,13 +1,13 @@
 #include "image/tonemap.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
 #include <limits>
 
 #include "image/image_io.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::image {
 namespace {
@@ -72,8 +72,7 @@ TEST(ParseToneCurve, NamesTheChoices) {
 }
 
 TEST(WritePngAtomic, WritesThePixelsAndLeavesNoTemporary) {
-    const std::filesystem::path dir =
-        std::filesystem::temp_directory_path() / ("smear_png_" + std::to_string(::getpid()));
+    const test::TempDir dir("tonemap_png");
     const std::string path = (dir / "sub" / "a.png").string();  // folder created
     const std::vector<std::uint8_t> rgb8 = {0, 10, 20, 30, 40, 50, 60, 70, 80, 250, 251, 252};
     WritePngAtomic(path, 2, 2, rgb8);
@@ -88,7 +87,6 @@ TEST(WritePngAtomic, WritesThePixelsAndLeavesNoTemporary) {
         files += e.is_regular_file();
     EXPECT_EQ(files, 1);
     EXPECT_THROW(WritePngAtomic(path, 3, 2, rgb8), std::runtime_error);  // wrong size
-    std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include <string>
 
 #include "render/chi_square_testing.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::render {
 namespace {
@@ -58,9 +59,8 @@ double SphereRadiance(double power, double radius) {
 }
 
 std::string TempPath(const std::string& name) {
-    return (std::filesystem::temp_directory_path() /
-            (std::string("smear_lights_test_") + std::to_string(getpid()) + "_" + name))
-        .string();
+    static const smear::test::TempDir dir("lights_test");
+    return (dir / name).string();
 }
 
 // A 32x16 lat-long map: a dim sky gradient and one bright 2x1-texel spot.

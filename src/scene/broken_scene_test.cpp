@@ -3,13 +3,12 @@
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
-#include <random>
 
 #include "scene/loader.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::scene {
 namespace {
@@ -147,18 +146,10 @@ const BrokenCase kCases[] = {
 class BrokenScenes : public ::testing::Test {
 protected:
     void SetUp() override {
-        std::mt19937_64 rng(424242);
-        dir_ = fs::temp_directory_path() /
-               ("smear_broken_" + std::to_string(::getpid()) + "_" + std::to_string(rng()));
-        fs::create_directories(dir_ / "meshes");
-        std::ofstream(dir_ / "meshes/tri.obj") << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
-        std::ofstream(dir_ / "meshes/empty.obj") << "v 0 0 0\n";
+        dir_.Write("meshes/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+        dir_.Write("meshes/empty.obj", "v 0 0 0\n");
     }
-    void TearDown() override {
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
-    }
-    fs::path dir_;
+    test::TempDir dir_{"broken"};
 };
 
 TEST_F(BrokenScenes, EachFailsAtTheKeyItNames) {

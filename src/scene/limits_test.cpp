@@ -3,15 +3,13 @@
 // raising the limit lets the same scene load.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <filesystem>
-#include <fstream>
 #include <functional>
-#include <random>
 #include <string>
 
 #include "scene/loader.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::scene {
 namespace {
@@ -38,27 +36,14 @@ struct LimitCase {
 class Limits : public ::testing::Test {
 protected:
     void SetUp() override {
-        std::mt19937_64 rng(2718);
-        dir_ = fs::temp_directory_path() /
-               ("smear_limits_" + std::to_string(::getpid()) + "_" + std::to_string(rng()));
-        fs::create_directories(dir_ / "meshes");
         // Two triangles.
-        std::ofstream(dir_ / "meshes/quad.obj")
-            << "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n";
+        dir_.Write("meshes/quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
         // Just over 1 MB, almost all of it a comment.
-        std::ofstream(dir_ / "meshes/padded.obj")
-            << "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n#" << std::string((1 << 20) + 16, 'x') << "\n";
+        dir_.Write("meshes/padded.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n#" +
+                                            std::string((1 << 20) + 16, 'x') + "\n");
     }
-    void TearDown() override {
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
-    }
-    std::string Write(const std::string& text) const {
-        const fs::path path = dir_ / "scene.toml";
-        std::ofstream(path, std::ios::trunc) << text;
-        return path.string();
-    }
-    fs::path dir_;
+    std::string Write(const std::string& text) const { return dir_.Write("scene.toml", text); }
+    test::TempDir dir_{"limits"};
 };
 
 TEST_F(Limits, EachLimitFailsAtTheKeyNamingTheFlagAndRaisingItLoads) {

@@ -1,14 +1,13 @@
 #include "scene/loader.h"
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <random>
 
 #include "anim/rotation.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::scene {
 namespace {
@@ -30,27 +29,12 @@ void ExpectSameRotation(const anim::Quat& got, const std::array<double, 4>& wxyz
             << what << " component " << i;
 }
 
-class TempDir {
-public:
-    TempDir() {
-        std::mt19937_64 rng(20240611);
-        path_ = fs::temp_directory_path() /
-                ("smear_loader_test_" + std::to_string(::getpid()) + "_" + std::to_string(rng()));
-        fs::create_directories(path_ / "meshes");
-        Write("meshes/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
-    }
-    ~TempDir() {
-        std::error_code ec;
-        fs::remove_all(path_, ec);
-    }
-    std::string Write(const std::string& name, const std::string& text) const {
-        std::ofstream(path_ / name) << text;
-        return (path_ / name).string();
-    }
-
-private:
-    fs::path path_;
-};
+// A scratch folder holding meshes/tri.obj, the triangle the scenes below name.
+test::TempDir SceneFolder() {
+    test::TempDir dir("loader_test");
+    dir.Write("meshes/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+    return dir;
+}
 
 const char* kFullScene = R"(format = 1
 [render]
@@ -149,7 +133,7 @@ extrapolate = "cycle"
 )";
 
 TEST(LoadScene, ReadsEveryTableAndKey) {
-    TempDir dir;
+    const test::TempDir dir = SceneFolder();
     const std::string path = dir.Write("full.toml", kFullScene);
     const Scene scene = LoadScene(path);
     EXPECT_TRUE(scene.warnings.empty()) << scene.warnings.front().ToString();
@@ -322,7 +306,7 @@ TEST(LoadScene, LookAtBuildsACameraLookingDownMinusZ) {
 }
 
 TEST(LoadScene, WorldTransformsComposeThroughParents) {
-    TempDir dir;
+    const test::TempDir dir = SceneFolder();
     const Scene scene = LoadScene(dir.Write("full.toml", kFullScene));
     // At t = 0 root is at (1, 0, 0), turned +90 degrees about Y, scale 2; the
     // child sits at (0, 0, -1) in root's frame: world = (1, 0, 0) + 2 * Ry(90) (0, 0, -1)
@@ -358,7 +342,7 @@ mesh = "missing.obj"
 }
 
 TEST(LoadScene, ObjWarningsAreKeptAndMeshesCanBeSkipped) {
-    TempDir dir;
+    const test::TempDir dir = SceneFolder();
     dir.Write("meshes/partial.obj",
               "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 1 1 0\nvn 0 0 1\nf 1//1 2//1 3//1\nf 2 4 3\n");
     const std::string path =

@@ -4,16 +4,15 @@
 // sit; docs/robustness.md lists the same table.
 
 #include <gtest/gtest.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <string>
 
 #include "scene/loader.h"
 #include "scene/obj.h"
+#include "util/test_temp_dir.h"
 
 namespace smear::scene {
 namespace {
@@ -119,17 +118,7 @@ const NonFiniteCase kCases[] = {
 
 class NonFinite : public ::testing::Test {
 protected:
-    void SetUp() override {
-        std::mt19937_64 rng(31337);
-        dir_ = fs::temp_directory_path() /
-               ("smear_nonfinite_" + std::to_string(::getpid()) + "_" + std::to_string(rng()));
-        fs::create_directories(dir_);
-    }
-    void TearDown() override {
-        std::error_code ec;
-        fs::remove_all(dir_, ec);
-    }
-    fs::path dir_;
+    test::TempDir dir_{"nonfinite"};
 };
 
 TEST_F(NonFinite, EveryNumberInASceneIsRejectedAtItsKey) {

@@ -1,6 +1,5 @@
 #include "util/atomic_file.h"
 
-#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -9,19 +8,15 @@
 #include <fstream>
 #include <stdexcept>
 
+#include "util/test_temp_dir.h"
+
 namespace smear {
 namespace {
 
 namespace fs = std::filesystem;
 
-fs::path FreshFolder(const char* name) {
-    fs::path dir = fs::temp_directory_path() / fmt::format("smear-atomic-{}-{}", name, getpid());
-    fs::remove_all(dir);
-    return dir;
-}
-
 TEST(AtomicFile, CommitMovesTheFileIntoPlaceAndCreatesFolders) {
-    fs::path dir = FreshFolder("commit");
+    const test::TempDir dir("atomic_commit");
     fs::path target = dir / "a" / "b" / "frame.0001.exr";
     {
         AtomicFile file(target.string());
@@ -35,12 +30,10 @@ TEST(AtomicFile, CommitMovesTheFileIntoPlaceAndCreatesFolders) {
     EXPECT_EQ(fs::file_size(target), 6u);
     EXPECT_EQ(std::distance(fs::directory_iterator(target.parent_path()), fs::directory_iterator{}),
               1);
-    fs::remove_all(dir);
 }
 
 TEST(AtomicFile, AbandonedWriteLeavesNothingAndKeepsTheOldFile) {
-    fs::path dir = FreshFolder("abandon");
-    fs::create_directories(dir);
+    const test::TempDir dir("atomic_abandon");
     fs::path target = dir / "frame.exr";
     std::ofstream(target) << "old";
     {
@@ -49,26 +42,21 @@ TEST(AtomicFile, AbandonedWriteLeavesNothingAndKeepsTheOldFile) {
         // No Commit(): as if the writer threw.
     }
     EXPECT_EQ(fs::file_size(target), 3u);
-    EXPECT_EQ(std::distance(fs::directory_iterator(dir), fs::directory_iterator{}), 1);
-    fs::remove_all(dir);
+    EXPECT_EQ(std::distance(fs::directory_iterator(dir.path()), fs::directory_iterator{}), 1);
 }
 
 TEST(AtomicFile, UnwritableFolderFailsBeforeAnyWork) {
     if (geteuid() == 0) {
         // Root ignores permission bits; a path under a regular file fails for everyone.
-        fs::path dir = FreshFolder("unwritable");
-        fs::create_directories(dir);
+        const test::TempDir dir("atomic_unwritable");
         std::ofstream(dir / "file") << "x";
         EXPECT_THROW(AtomicFile((dir / "file" / "frame.exr").string()), std::runtime_error);
-        fs::remove_all(dir);
         return;
     }
-    fs::path dir = FreshFolder("readonly");
-    fs::create_directories(dir);
-    chmod(dir.c_str(), 0555);
+    const test::TempDir dir("atomic_readonly");
+    chmod(dir.path().c_str(), 0555);
     EXPECT_THROW(AtomicFile((dir / "frame.exr").string()), std::runtime_error);
-    chmod(dir.c_str(), 0755);
-    fs::remove_all(dir);
+    chmod(dir.path().c_str(), 0755);
 }
 
 }  // namespace

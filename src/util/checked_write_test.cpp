@@ -12,16 +12,15 @@
 #include <system_error>
 #include <vector>
 
+#include "util/test_temp_dir.h"
+
 namespace smear {
 namespace {
 namespace fs = std::filesystem;
 
-fs::path TempPath(const std::string& name) {
-    return fs::temp_directory_path() / ("smear_checked_" + std::to_string(::getpid()) + name);
-}
-
 TEST(CheckedWrite, WritesEveryByte) {
-    const fs::path path = TempPath("_ok");
+    const test::TempDir dir("checked_write_ok");
+    const fs::path path = dir / "bytes.bin";
     std::vector<unsigned char> bytes(100000);
     for (size_t i = 0; i < bytes.size(); ++i) bytes[i] = static_cast<unsigned char>(i * 7);
     WriteFileChecked(path.string(), bytes);
@@ -29,13 +28,13 @@ TEST(CheckedWrite, WritesEveryByte) {
     const std::vector<unsigned char> back((std::istreambuf_iterator<char>(in)),
                                           std::istreambuf_iterator<char>());
     EXPECT_EQ(back, bytes);
-    fs::remove(path);
 }
 
 TEST(CheckedWrite, AFileSizeLimitIsAnErrorAndLeavesNoFile) {
     // In a child: RLIMIT_FSIZE (ulimit -f) is per process, and the write
     // past it must fail with EFBIG rather than kill the child (SIGXFSZ).
-    const fs::path path = TempPath("_limit");
+    const test::TempDir dir("checked_write_limit");
+    const fs::path path = dir / "bytes.bin";
     const pid_t pid = ::fork();
     if (pid == 0) {
         std::signal(SIGXFSZ, SIG_IGN);
@@ -58,7 +57,8 @@ TEST(CheckedWrite, AFileSizeLimitIsAnErrorAndLeavesNoFile) {
 }
 
 TEST(CheckedWrite, AMissingFolderNamesThePath) {
-    const std::string path = (TempPath("_missing") / "x.bin").string();
+    const test::TempDir dir("checked_write_missing");
+    const std::string path = (dir / "missing" / "x.bin").string();
     try {
         WriteFileChecked(path, std::vector<unsigned char>(4, 0));
         ADD_FAILURE() << "no error";
