@@ -17,6 +17,7 @@
 
 #include "image/heatmap.h"
 #include "image/image_io.h"
+#include "util/test_temp_dir.h"
 
 namespace smear {
 namespace {
@@ -41,15 +42,9 @@ std::string Slurp(const fs::path& p) {
 
 class DiffCli : public ::testing::Test {
 protected:
-    void SetUp() override {
-        const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-        dir_ = fs::temp_directory_path() /
-               (std::string("smear_diff_cli_") + info->name() + "_" + std::to_string(::getpid()));
-        fs::remove_all(dir_);
-        fs::create_directories(dir_);
-    }
+    // A failed test's folder stays, for reading the images and report it wrote.
     void TearDown() override {
-        if (!HasFailure()) fs::remove_all(dir_);
+        if (HasFailure()) dir_.Keep();
     }
 
     fs::path Path(const std::string& name) const { return dir_ / name; }
@@ -74,7 +69,8 @@ protected:
 
     static std::string Quote(const std::string& s) { return "'" + s + "'"; }
 
-    fs::path dir_;
+    test::TempDir dir_{std::string("diff_cli_") +
+                       ::testing::UnitTest::GetInstance()->current_test_info()->name()};
 };
 
 Image Gradient(int w, int h, std::vector<std::string> channels = {"R", "G", "B"}) {
@@ -118,7 +114,7 @@ TEST_F(DiffCli, ExitCodesFollowIdiff) {
         {ref + " " + nan + " --fail 10 --warn 10", 2},
         {ref + " " + missing, 4},
         {missing + " " + ref, 4},
-        {ref + " " + dir_.string(), 4},
+        {ref + " " + dir_.path().string(), 4},
         // Usage errors are errors, never 1 (warn): a mistyped option or value.
         {ref + " " + same + " --wran 1e-4", 4},
         {ref + " " + same + " --warn lots", 4},

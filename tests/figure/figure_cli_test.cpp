@@ -7,9 +7,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
+
+#include "util/test_temp_dir.h"
 
 namespace {
 
@@ -44,13 +45,7 @@ std::string ReadFile(const fs::path& path) {
 
 class FigureCli : public ::testing::Test {
 protected:
-    void SetUp() override {
-        dir_ = fs::temp_directory_path() /
-               ("smear_figure_cli_" + std::to_string(std::random_device{}()));
-        fs::create_directories(dir_);
-    }
-    void TearDown() override { fs::remove_all(dir_); }
-    fs::path dir_;
+    smear::test::TempDir dir_{"figure_cli"};
 };
 
 // Each run costs most of a second of process start-up (Embree, OpenImageIO),

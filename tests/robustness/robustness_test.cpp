@@ -32,7 +32,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::Quote;
 using test::RunResult;
-using test::TempDir;
+using test::SceneDir;
 
 const std::string kSmear = std::string(SMEAR_BINARY_DIR) + "/bin/smear";
 
@@ -55,14 +55,14 @@ std::string TinyScene(const std::string& lights = kConstantSky,
 
 // Runs a shell command line (the smear binary is $SMEAR) in `dir`,
 // capturing stdout and stderr.
-RunResult Shell(const std::string& command, const TempDir& dir) {
+RunResult Shell(const std::string& command, const SceneDir& dir) {
     const fs::path err = dir.path() / "stderr.txt";
     const std::string line = "cd " + Quote(dir.path().string()) + " && SMEAR=" + Quote(kSmear) +
                              " && (" + command + ") 2>" + Quote(err.string());
     return test::RunCommandLine(line, err);
 }
 
-RunResult Smear(const std::string& args, const TempDir& dir) {
+RunResult Smear(const std::string& args, const SceneDir& dir) {
     return Shell("\"$SMEAR\" " + args, dir);
 }
 
@@ -101,7 +101,7 @@ float LargestOf(const std::string& path, const std::string& channel) {
 // --- Resource limits -------------------------------------------------------
 
 TEST(Limits, AHundredMillionPixelsFailAtOnceNamingTheLimitAndTheFlag) {
-    const TempDir dir("robust_pixels");
+    const SceneDir dir("robust_pixels");
     dir.Write("big.toml",
               "format = 1\n[render]\nwidth = 10000\nheight = 10000\n"
               "[camera]\nfov_deg = 40\n");
@@ -122,7 +122,7 @@ TEST(Limits, AHundredMillionPixelsFailAtOnceNamingTheLimitAndTheFlag) {
 }
 
 TEST(Limits, CommandLineRequestsAreCheckedBeforeAnyWork) {
-    const TempDir dir("robust_flags");
+    const SceneDir dir("robust_flags");
     dir.Write("scene.toml", TinyScene());
     struct Case {
         const char* args;
@@ -157,7 +157,7 @@ TEST(Limits, CommandLineRequestsAreCheckedBeforeAnyWork) {
 }
 
 TEST(Limits, MeshesScenesAndImagesOverTheirLimitsAreRefusedBeforeReading) {
-    const TempDir dir("robust_files");
+    const SceneDir dir("robust_files");
     dir.Write("meshes/quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n");
     dir.Write("quad.toml",
               "format = 1\n[camera]\nfov_deg = 40\n"
@@ -198,7 +198,7 @@ TEST(Limits, MeshesScenesAndImagesOverTheirLimitsAreRefusedBeforeReading) {
 // --- Numbers -----------------------------------------------------------------
 
 TEST(Numbers, NanInASceneIsAnErrorAtItsPosition) {
-    const TempDir dir("robust_nan");
+    const SceneDir dir("robust_nan");
     dir.Write("nan.toml", "format = 1\n[camera]\nfov_deg = 40\nposition = [0, nan, 5]\n");
     const RunResult r = Smear("validate nan.toml", dir);
     EXPECT_EQ(r.exit_code, 1);
@@ -211,7 +211,7 @@ TEST(Numbers, NanInASceneIsAnErrorAtItsPosition) {
 TEST(Numbers, NonFiniteSamplesAreCountedDroppedAndReported) {
     // A 1e300 W sphere light of radius 1e-10 m: its radiance overflows to
     // Inf, so every sample that sees it directly is Inf.
-    const TempDir dir("robust_inf_samples");
+    const SceneDir dir("robust_inf_samples");
     dir.Write("scene.toml", TinyScene(std::string(kConstantSky) +
                                       "[[light]]\ntype = \"sphere\"\nposition = [0.3, 0.3, 0.5]\n"
                                       "radius = 1e-10\npower = 1e300\n"));
@@ -228,7 +228,7 @@ TEST(Numbers, NonFiniteSamplesAreCountedDroppedAndReported) {
 
 TEST(Numbers, ColourBeyondHalfSaturatesInsteadOfBecomingInf) {
     // A visible emitter of radiance 1e6: more than half's largest value.
-    const TempDir dir("robust_half");
+    const SceneDir dir("robust_half");
     dir.Write("scene.toml", TinyScene(kConstantSky, "material = \"sun\"\n",
                                       "[[material]]\nname = \"sun\"\ntype = \"emissive\"\n"
                                       "emission = [1, 1, 1]\nstrength = 1e6\n"));
@@ -250,7 +250,7 @@ TEST(Numbers, ColourBeyondHalfSaturatesInsteadOfBecomingInf) {
 // --- Paths -------------------------------------------------------------------
 
 TEST(Paths, OutputsThatWouldOverwriteAnInputAreRefusedBeforeAnyFrame) {
-    const TempDir dir("robust_overwrite");
+    const SceneDir dir("robust_overwrite");
     dir.Write("scene.toml", TinyScene());
     const std::string scene = test::ReadFile(dir.path() / "scene.toml");
     const std::string mesh = test::ReadFile(dir.path() / "meshes/tri.obj");
@@ -285,7 +285,7 @@ TEST(Paths, OutputsThatWouldOverwriteAnInputAreRefusedBeforeAnyFrame) {
 }
 
 TEST(Paths, DiffRefusesToWriteOverItsInputs) {
-    const TempDir dir("robust_diff_overwrite");
+    const SceneDir dir("robust_diff_overwrite");
     dir.Write("scene.toml", TinyScene());
     ASSERT_EQ(Smear("render scene.toml --frame 1 --quiet --out ref.exr", dir).exit_code, 0);
     fs::copy_file(dir.path() / "ref.exr", dir.path() / "test.exr");
@@ -301,7 +301,7 @@ TEST(Paths, DiffRefusesToWriteOverItsInputs) {
 }
 
 TEST(Paths, UnwritableAndUncreatableFoldersFailWithTheFolderNamed) {
-    const TempDir dir("robust_folders");
+    const SceneDir dir("robust_folders");
     dir.Write("scene.toml", TinyScene());
     // A folder whose parent is a file cannot be created, even by root.
     dir.Write("scene.toml.d", "a file");
@@ -318,6 +318,11 @@ TEST(Paths, UnwritableAndUncreatableFoldersFailWithTheFolderNamed) {
                                            fs::perms::others_read | fs::perms::others_exec);
     const std::string as_user =
         ::geteuid() == 0 ? "setpriv --reuid=65534 --regid=65534 --clear-groups " : "";
+    // mkdtemp made the test folder 0700: nobody must be able to reach the scene in it.
+    fs::permissions(dir.path(),
+                    fs::perms::group_read | fs::perms::group_exec | fs::perms::others_read |
+                        fs::perms::others_exec,
+                    fs::perm_options::add);
     r = Shell(as_user + "\"$SMEAR\" render scene.toml --frames 1-2 --quiet --out ro/f.####.exr",
               dir);
     EXPECT_EQ(r.exit_code, 1) << r.err;
@@ -329,7 +334,7 @@ TEST(Paths, UnwritableAndUncreatableFoldersFailWithTheFolderNamed) {
 TEST(Paths, AFullDiskFailsCleanlyAndKeepsFinishedFrames) {
     // `ulimit -f` caps the size of any file the process writes: past it a
     // write fails (smear ignores SIGXFSZ) as it would on a full disk.
-    const TempDir dir("robust_full_disk");
+    const SceneDir dir("robust_full_disk");
     dir.Write("scene.toml", TinyScene());
     ASSERT_EQ(Smear("render scene.toml --frame 1 --quiet", dir).exit_code, 0);
     const fs::path first = dir.path() / "out/f.0001.exr";
@@ -353,7 +358,7 @@ TEST(Paths, AFullDiskFailsCleanlyAndKeepsFinishedFrames) {
 }
 
 TEST(Paths, AFullDiskFailsAFigureCleanlyInEveryFormat) {
-    const TempDir dir("robust_full_disk_figure");
+    const SceneDir dir("robust_full_disk_figure");
     dir.Write("scene.toml", TinyScene());
     fs::create_directories(dir.path() / "fig");
     for (const std::string extension : {"pdf", "svg", "png"}) {
@@ -406,7 +411,7 @@ const std::vector<std::string> kSlowRender = {"--frames", "1-4", "--resolution",
 TEST(Interrupts, ResumeContinuesAfterASignalMidFrameAndKeepsFinishedFrames) {
     for (const int sig : {SIGINT, SIGTERM}) {
         SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
-        const TempDir dir("robust_interrupt");
+        const SceneDir dir("robust_interrupt");
         dir.Write("scene.toml", TinyScene());
         fs::create_directories(dir.path() / "out");
         std::vector<std::string> args = {kSmear, "render", "scene.toml"};
@@ -447,7 +452,7 @@ TEST(Interrupts, ASecondSignalStopsAtOnceAndStillLeavesNoTemporary) {
     // The first SIGINT asks for a stop at the next tile; the second removes
     // the temporary and ends the process at once (util/atomic_file.h).
     // Whichever ends it, the folder holds only the finished frame.
-    const TempDir dir("robust_two_signals");
+    const SceneDir dir("robust_two_signals");
     dir.Write("scene.toml", TinyScene());
     fs::create_directories(dir.path() / "out");
     std::vector<std::string> args = {kSmear, "render", "scene.toml"};
@@ -469,7 +474,7 @@ TEST(Interrupts, ASecondSignalStopsAtOnceAndStillLeavesNoTemporary) {
 TEST(Interrupts, SigkillLeavesNothingUnderAFinalNameAndResumeCompletes) {
     // SIGKILL cannot be caught: the frame in progress stays a hidden
     // temporary, never a truncated f.0002.exr, and --resume renders it.
-    const TempDir dir("robust_sigkill");
+    const SceneDir dir("robust_sigkill");
     dir.Write("scene.toml", TinyScene());
     fs::create_directories(dir.path() / "out");
     std::vector<std::string> args = {kSmear, "render", "scene.toml"};

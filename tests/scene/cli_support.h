@@ -8,10 +8,12 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <random>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "util/test_temp_dir.h"
 
 namespace smear::test {
 
@@ -28,27 +30,13 @@ inline std::string ReadFile(const std::filesystem::path& path) {
     return text.str();
 }
 
-class TempDir {
+// A TempDir holding meshes/tri.obj, the one-triangle mesh the tests' scenes
+// name, so a scene written into it renders as it is.
+class SceneDir : public TempDir {
 public:
-    explicit TempDir(const std::string& tag) {
-        std::mt19937_64 rng(123456789);
-        path_ = std::filesystem::temp_directory_path() /
-                ("smear_" + tag + "_" + std::to_string(::getpid()) + "_" + std::to_string(rng()));
-        std::filesystem::create_directories(path_ / "meshes");
+    explicit SceneDir(std::string_view tag) : TempDir(tag) {
         Write("meshes/tri.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
     }
-    ~TempDir() {
-        std::error_code ec;
-        std::filesystem::remove_all(path_, ec);
-    }
-    std::string Write(const std::string& name, const std::string& text) const {
-        std::ofstream(path_ / name, std::ios::trunc) << text;
-        return (path_ / name).string();
-    }
-    const std::filesystem::path& path() const { return path_; }
-
-private:
-    std::filesystem::path path_;
 };
 
 // Runs a shell command line that sends its stderr to `err_file`, capturing

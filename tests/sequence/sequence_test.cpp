@@ -36,7 +36,7 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 using test::Quote;
 using test::RunResult;
-using test::TempDir;
+using test::SceneDir;
 
 const std::string kSmear = std::string(SMEAR_BINARY_DIR) + "/bin/smear";
 
@@ -86,7 +86,7 @@ protected:
 
     json Stats(const std::string& name) const { return json::parse(test::ReadFile(Path(name))); }
 
-    TempDir dir_;
+    SceneDir dir_;
     std::string scene_;
 };
 

@@ -24,7 +24,7 @@ namespace {
 
 using test::Quote;
 using test::RunResult;
-using test::TempDir;
+using test::SceneDir;
 
 // `smear ARGS` in `dir` with the loader reporting each library it maps to
 // <dir>/ld.<pid>; `env` goes before the command.
@@ -33,7 +33,7 @@ struct Traced {
     std::string loader;  // LD_DEBUG's output
 };
 
-Traced TracedSmear(const std::string& args, const TempDir& dir, const std::string& env = "") {
+Traced TracedSmear(const std::string& args, const SceneDir& dir, const std::string& env = "") {
     const std::filesystem::path log = dir.path() / "ld";
     for (const auto& entry : std::filesystem::directory_iterator(dir.path()))
         if (entry.path().filename().string().rfind("ld.", 0) == 0)
@@ -63,7 +63,7 @@ bool Mapped(const Traced& t, const std::string& library) {
     return std::regex_search(t.loader, std::regex("file=[^ ]*/?" + library + "[^ ]* \\["));
 }
 
-std::string WriteExr(const TempDir& dir, const std::string& name, float value) {
+std::string WriteExr(const SceneDir& dir, const std::string& name, float value) {
     image::Image image = image::MakeImage(4, 2, {"R", "G", "B"});
     std::fill(image.pixels.begin(), image.pixels.end(), value);
     const std::string path = (dir.path() / name).string();
@@ -71,7 +71,7 @@ std::string WriteExr(const TempDir& dir, const std::string& name, float value) {
     return path;
 }
 
-std::string WritePng(const TempDir& dir, const std::string& name) {
+std::string WritePng(const SceneDir& dir, const std::string& name) {
     const std::string path = (dir.path() / name).string();
     image::WritePngAtomic(path, 4, 2, std::vector<std::uint8_t>(4 * 2 * 3, 128));
     return path;
@@ -80,7 +80,7 @@ std::string WritePng(const TempDir& dir, const std::string& name) {
 // Radiance RGBE, written by hand so this test needs no OpenImageIO: flat
 // (not run-length encoded) scanlines, every pixel (128, 128, 128, 129) =
 // 128/256 * 2^(129-128) = 1.0 in each channel.
-std::string WriteHdr(const TempDir& dir, const std::string& name) {
+std::string WriteHdr(const SceneDir& dir, const std::string& name) {
     std::string bytes = "#?RADIANCE\nFORMAT=32-bit_rle_rgbe\n\n-Y 2 +X 4\n";
     for (int i = 0; i < 8; ++i) bytes += std::string{'\x80', '\x80', '\x80', '\x81'};
     return dir.Write(name, bytes);
@@ -102,7 +102,7 @@ std::string EnvironmentScene(const std::string& map) {
 TEST(Startup, TheLoaderTraceSeesWhatSmearLinks) {
     // The check below is only as good as the trace: it must list smear's own
     // libraries, or an absent OpenImageIO would prove nothing.
-    TempDir dir("startup_trace");
+    SceneDir dir("startup_trace");
     const Traced t = TracedSmear("--version", dir);
     EXPECT_EQ(t.run.exit_code, 0) << t.run.err;
     EXPECT_TRUE(Mapped(t, "libembree3.so")) << t.loader;
@@ -110,7 +110,7 @@ TEST(Startup, TheLoaderTraceSeesWhatSmearLinks) {
 }
 
 TEST(Startup, OnlyExrWorkNeverLoadsOpenImageIo) {
-    TempDir dir("startup_exr");
+    SceneDir dir("startup_exr");
     const std::string a = WriteExr(dir, "a.exr", 0.5f);
     const std::string b = WriteExr(dir, "b.exr", 0.5f);
     dir.Write("scene.toml", EnvironmentScene(WriteExr(dir, "sky.exr", 1.0f)));
@@ -135,7 +135,7 @@ TEST(Startup, OnlyExrWorkNeverLoadsOpenImageIo) {
 }
 
 TEST(Startup, NonExrFilesLoadThePluginAndWork) {
-    TempDir dir("startup_plugin");
+    SceneDir dir("startup_plugin");
     const std::string a = WritePng(dir, "a.png");
     const std::string b = WritePng(dir, "b.png");
     const Traced diff = TracedSmear("diff " + Quote(a) + " " + Quote(b), dir);
@@ -157,7 +157,7 @@ TEST(Startup, NonExrFilesLoadThePluginAndWork) {
 }
 
 TEST(Startup, AMissingPluginNamesTheFileThatNeededIt) {
-    TempDir dir("startup_missing");
+    SceneDir dir("startup_missing");
     const std::string png = WritePng(dir, "a.png");
     const std::string exr = WriteExr(dir, "a.exr", 0.5f);
     const std::string nowhere = (dir.path() / "no/libsmear_oiio_plugin.so").string();
