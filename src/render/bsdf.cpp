@@ -71,9 +71,9 @@ glm::dvec3 SampleGgxVisibleNormal(const glm::dvec3& wo, double alpha, glm::dvec2
         lensq > 0.0 ? glm::dvec3(-vh.y, vh.x, 0.0) / std::sqrt(lensq) : glm::dvec3(1.0, 0.0, 0.0);
     glm::dvec3 t2 = glm::cross(vh, t1);
     double r = std::sqrt(u.x);
-    double phi = 2.0 * kPi * u.y;
-    double p1 = r * std::cos(phi);
-    double p2 = r * std::sin(phi);
+    const glm::dvec2 cos_sin = CosSin2Pi(u.y);
+    double p1 = r * cos_sin.x;
+    double p2 = r * cos_sin.y;
     double s = 0.5 * (1.0 + vh.z);
     p2 = (1.0 - s) * std::sqrt(std::max(0.0, 1.0 - p1 * p1)) + s * p2;
     glm::dvec3 nh = p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0, 1.0 - p1 * p1 - p2 * p2)) * vh;

@@ -266,20 +266,69 @@ glm::dvec3 Frame::FromLocal(const glm::dvec3& v) const {
 }
 
 namespace {
+// cos x and sin x for |x| <= pi/4, by their Taylor series to x^18 and x^17:
+// the first omitted terms are below 1e-19, far under the double rounding of
+// the sums (~1e-16), and no range reduction is needed. Sampling routines
+// call this (through CosSin2Pi) for every direction they make, where libm's
+// sincos spends most of its time on reduction for arguments of any size.
+inline void SinCosQuarterPi(double x, double* sin_x, double* cos_x) {
+    const double x2 = x * x;
+    double s = 1.0 / 355687428096000.0;  // 1/17!
+    s = s * x2 - 1.0 / 1307674368000.0;
+    s = s * x2 + 1.0 / 6227020800.0;
+    s = s * x2 - 1.0 / 39916800.0;
+    s = s * x2 + 1.0 / 362880.0;
+    s = s * x2 - 1.0 / 5040.0;
+    s = s * x2 + 1.0 / 120.0;
+    s = s * x2 - 1.0 / 6.0;
+    *sin_x = x + x * x2 * s;
+    double c = 1.0 / 6402373705728000.0;  // 1/18!
+    c = c * x2 - 1.0 / 20922789888000.0;
+    c = c * x2 + 1.0 / 87178291200.0;
+    c = c * x2 - 1.0 / 479001600.0;
+    c = c * x2 + 1.0 / 3628800.0;
+    c = c * x2 - 1.0 / 40320.0;
+    c = c * x2 + 1.0 / 720.0;
+    c = c * x2 - 1.0 / 24.0;
+    c = c * x2 + 0.5;
+    *cos_x = 1.0 - x2 * c;
+}
+}  // namespace
+
+glm::dvec2 CosSin2Pi(double u) {
+    // 2 pi u = quarter * pi/2 + x with |x| <= pi/4. 4u and 4u - quarter are
+    // exact in double, so the only rounding is x's own.
+    const double four_u = 4.0 * u;
+    const double quarter = std::floor(four_u + 0.5);
+    double s, c;
+    SinCosQuarterPi((four_u - quarter) * (kPi / 2.0), &s, &c);
+    switch (static_cast<int64_t>(quarter) & 3) {
+        case 0:
+            return {c, s};
+        case 1:
+            return {-s, c};
+        case 2:
+            return {-c, -s};
+        default:
+            return {s, -c};
+    }
+}
+
+namespace {
 // Shirley-Chiu concentric map: area preserving, and keeps strata compact, which
 // plain (sqrt(u), 2 pi u) would stretch near the centre.
 glm::dvec2 SampleConcentricDisk(glm::dvec2 u) {
     glm::dvec2 o = 2.0 * u - 1.0;
     if (o.x == 0.0 && o.y == 0.0) return {0.0, 0.0};
-    double r, theta;
+    double s, c;
     if (std::abs(o.x) > std::abs(o.y)) {
-        r = o.x;
-        theta = (kPi / 4.0) * (o.y / o.x);
-    } else {
-        r = o.y;
-        theta = kPi / 2.0 - (kPi / 4.0) * (o.x / o.y);
+        // theta = pi/4 (y/x), within [-pi/4, pi/4].
+        SinCosQuarterPi((kPi / 4.0) * (o.y / o.x), &s, &c);
+        return o.x * glm::dvec2(c, s);
     }
-    return r * glm::dvec2(std::cos(theta), std::sin(theta));
+    // theta = pi/2 - a with a = pi/4 (x/y): cos theta = sin a, sin theta = cos a.
+    SinCosQuarterPi((kPi / 4.0) * (o.x / o.y), &s, &c);
+    return o.y * glm::dvec2(s, c);
 }
 }  // namespace
 
@@ -296,8 +345,8 @@ double CosineHemispherePdf(double cos_theta) {
 glm::dvec3 SampleUniformSphere(glm::dvec2 u) {
     double z = 1.0 - 2.0 * u.x;
     double r = std::sqrt(std::max(0.0, 1.0 - z * z));
-    double phi = 2.0 * kPi * u.y;
-    return {r * std::cos(phi), r * std::sin(phi), z};
+    const glm::dvec2 cos_sin = CosSin2Pi(u.y);
+    return {r * cos_sin.x, r * cos_sin.y, z};
 }
 
 glm::dvec3 SampleUniformConeOneMinusCos(glm::dvec2 u, double one_minus_cos_theta_max) {
@@ -305,8 +354,8 @@ glm::dvec3 SampleUniformConeOneMinusCos(glm::dvec2 u, double one_minus_cos_theta
     double cos_theta = 1.0 - one_minus_cos;
     // sin^2 = (1 - cos)(1 + cos), exact for tiny cones where 1 - cos^2 cancels.
     double sin_theta = std::sqrt(std::max(0.0, one_minus_cos * (2.0 - one_minus_cos)));
-    double phi = 2.0 * kPi * u.y;
-    return {sin_theta * std::cos(phi), sin_theta * std::sin(phi), cos_theta};
+    const glm::dvec2 cos_sin = CosSin2Pi(u.y);
+    return {sin_theta * cos_sin.x, sin_theta * cos_sin.y, cos_theta};
 }
 
 glm::dvec3 SampleUniformCone(glm::dvec2 u, double cos_theta_max) {

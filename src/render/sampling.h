@@ -103,6 +103,9 @@ struct Frame {  // orthonormal basis with z = the given normal
     glm::dvec3 ToLocal(const glm::dvec3& v) const;
     glm::dvec3 FromLocal(const glm::dvec3& v) const;
 };
+// (cos 2 pi u, sin 2 pi u) for u in [0, 1], within 1e-15 of the exact
+// values, and exact at the quarter turns; faster than libm's sincos.
+glm::dvec2 CosSin2Pi(double u);
 glm::dvec3 SampleCosineHemisphere(glm::dvec2 u);  // local, z up; pdf = cos/pi
 double CosineHemispherePdf(double cos_theta);
 glm::dvec3 SampleUniformSphere(glm::dvec2 u);

@@ -274,6 +274,34 @@ TEST(Frame, IsOrthonormalAndRoundTrips) {
     }
 }
 
+TEST(CosSin2Pi, MatchesLibmAndIsExactAtQuarterTurns) {
+    struct Exact {
+        double u, cos, sin;
+    };
+    const Exact quarter_turns[] = {
+        {0.0, 1, 0}, {0.25, 0, 1}, {0.5, -1, 0}, {0.75, 0, -1}, {1.0, 1, 0},
+    };
+    for (const Exact& e : quarter_turns) {
+        const glm::dvec2 cs = CosSin2Pi(e.u);
+        EXPECT_EQ(cs.x, e.cos) << "u " << e.u;
+        EXPECT_EQ(cs.y, e.sin) << "u " << e.u;
+    }
+    // Libm is within 1 ulp; ours sums ~10 rounded terms and rounds x = (4u - q) pi/2
+    // once: a few ulps of 1 (2.2e-16 each), so 1e-15 bounds the difference with room.
+    // At the octant edges (u = k/8 +- tiny) the two series branches meet.
+    std::vector<double> us = {
+        0.125,  0.375,      0.625, 0.875, 1.0 / 8 - 1e-17, 1.0 / 8 + 1e-12, kOneMinusEpsilon,
+        1e-300, 0.5 - 1e-16};
+    std::mt19937_64 rng(7);
+    for (int i = 0; i < 2000; ++i) us.push_back(Uniform(rng));
+    for (double u : us) {
+        const glm::dvec2 cs = CosSin2Pi(u);
+        EXPECT_NEAR(cs.x, std::cos(2.0 * kPi * u), 1e-15) << "u " << u;
+        EXPECT_NEAR(cs.y, std::sin(2.0 * kPi * u), 1e-15) << "u " << u;
+        EXPECT_NEAR(glm::length(cs), 1.0, 1e-15) << "u " << u;
+    }
+}
+
 TEST(PowerHeuristic, Values) {
     struct Case {
         double a, b, expected;
