@@ -408,94 +408,118 @@ FileIdentity Identify(const fs::path& path) {
 const std::vector<std::string> kSlowRender = {"--frames", "1-4", "--resolution", "160x90",
                                               "--spp",    "64",  "--threads",    "1"};
 
-TEST(Interrupts, ResumeContinuesAfterASignalMidFrameAndKeepsFinishedFrames) {
-    for (const int sig : {SIGINT, SIGTERM}) {
-        SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
-        const SceneDir dir("robust_interrupt");
-        dir.Write("scene.toml", TinyScene());
-        fs::create_directories(dir.path() / "out");
-        std::vector<std::string> args = {kSmear, "render", "scene.toml"};
-        args.insert(args.end(), kSlowRender.begin(), kSlowRender.end());
-        const pid_t pid = test::StartInBackground(args, dir.path(), dir.path() / "err.txt");
-        ASSERT_GT(pid, 0);
-        ASSERT_TRUE(WaitForFrameStart(dir.path() / "out", "f.0002")) << "frame 2 never started";
-        ::kill(pid, sig);
-        int status = 0;
-        ::waitpid(pid, &status, 0);
-        const std::string err = test::ReadFile(dir.path() / "err.txt");
-        ASSERT_TRUE(WIFEXITED(status)) << err;
-        EXPECT_EQ(WEXITSTATUS(status), 128 + sig) << err;
-        EXPECT_TRUE(Contains(err, "during frame 2, which was not written")) << err;
-        ASSERT_EQ(Entries(dir.path() / "out"), std::vector<std::string>{"f.0001.exr"})
-            << "no partial EXR, no temporary file";
-        EXPECT_TRUE(AllFinite((dir.path() / "out/f.0001.exr").string()));
-        const FileIdentity finished = Identify(dir.path() / "out/f.0001.exr");
+// How a render signalled once frame 2 has started must end, and what it must
+// leave in out/ (docs/robustness.md, "Interrupts").
+struct InterruptCase {
+    const char* name;          // the test name's suffix
+    std::vector<int> signals;  // sent one after the other, at once
+    // The accepted ways to end: exit status 128 + the signal (the handler's
+    // stop at the next tile), or killed by the signal.
+    bool may_exit;
+    bool may_be_killed;
+    // Says "during frame 2, which was not written" on stderr.
+    bool names_the_unwritten_frame;
+    // out/ holds exactly the finished, readable f.0001.exr; otherwise
+    // f.0001.exr and hidden temporaries only, nothing under a final name.
+    bool only_the_finished_frame;
+    enum class Resume {
+        None,
+        // --resume skips frame 1 (same inode, same bytes) and writes 2-4.
+        SkipsTheFinishedFrame,
+        // --resume --quiet completes frames 1-4.
+        Completes,
+    } resume;
+};
 
-        std::string resume = "render scene.toml --resume";
-        for (const std::string& a : kSlowRender) resume += " " + a;
-        const RunResult r = Smear(resume, dir);
-        ASSERT_EQ(r.exit_code, 0) << r.err;
-        EXPECT_TRUE(Contains(r.err, "frame 1: ")) << r.err;
-        EXPECT_TRUE(Contains(r.err, "is complete, skipped (--resume)")) << r.err;
-        EXPECT_TRUE(Identify(dir.path() / "out/f.0001.exr") == finished)
-            << "the finished frame is neither rewritten nor replaced";
-        EXPECT_EQ(
-            Entries(dir.path() / "out"),
-            (std::vector<std::string>{"f.0001.exr", "f.0002.exr", "f.0003.exr", "f.0004.exr"}));
-        for (int f = 2; f <= 4; ++f)
-            EXPECT_TRUE(
-                AllFinite((dir.path() / ("out/f.000" + std::to_string(f) + ".exr")).string()));
-    }
-}
-
-TEST(Interrupts, ASecondSignalStopsAtOnceAndStillLeavesNoTemporary) {
+const InterruptCase kInterruptCases[] = {
+    {"Sigint", {SIGINT}, true, false, true, true, InterruptCase::Resume::SkipsTheFinishedFrame},
+    {"Sigterm", {SIGTERM}, true, false, true, true, InterruptCase::Resume::SkipsTheFinishedFrame},
     // The first SIGINT asks for a stop at the next tile; the second removes
     // the temporary and ends the process at once (util/atomic_file.h).
     // Whichever ends it, the folder holds only the finished frame.
-    const SceneDir dir("robust_two_signals");
-    dir.Write("scene.toml", TinyScene());
-    fs::create_directories(dir.path() / "out");
-    std::vector<std::string> args = {kSmear, "render", "scene.toml"};
-    args.insert(args.end(), kSlowRender.begin(), kSlowRender.end());
-    const pid_t pid = test::StartInBackground(args, dir.path(), dir.path() / "err.txt");
-    ASSERT_GT(pid, 0);
-    ASSERT_TRUE(WaitForFrameStart(dir.path() / "out", "f.0002"));
-    ::kill(pid, SIGINT);
-    ::kill(pid, SIGINT);
-    int status = 0;
-    ::waitpid(pid, &status, 0);
-    const bool by_signal = WIFSIGNALED(status) && WTERMSIG(status) == SIGINT;
-    const bool by_exit = WIFEXITED(status) && WEXITSTATUS(status) == 128 + SIGINT;
-    EXPECT_TRUE(by_signal || by_exit) << test::ReadFile(dir.path() / "err.txt");
-    EXPECT_EQ(Entries(dir.path() / "out"), std::vector<std::string>{"f.0001.exr"});
-    EXPECT_TRUE(AllFinite((dir.path() / "out/f.0001.exr").string()));
-}
-
-TEST(Interrupts, SigkillLeavesNothingUnderAFinalNameAndResumeCompletes) {
+    {"SecondSigint", {SIGINT, SIGINT}, true, true, false, true, InterruptCase::Resume::None},
     // SIGKILL cannot be caught: the frame in progress stays a hidden
     // temporary, never a truncated f.0002.exr, and --resume renders it.
-    const SceneDir dir("robust_sigkill");
+    {"Sigkill", {SIGKILL}, false, true, false, false, InterruptCase::Resume::Completes},
+};
+
+std::string DescribeStatus(int status) {
+    if (WIFEXITED(status)) return "exit status " + std::to_string(WEXITSTATUS(status));
+    if (WIFSIGNALED(status)) return "killed by signal " + std::to_string(WTERMSIG(status));
+    return "wait status " + std::to_string(status);
+}
+
+void ExpectFramesFinite(const fs::path& out, int first, int last) {
+    for (int f = first; f <= last; ++f)
+        EXPECT_TRUE(AllFinite((out / ("f.000" + std::to_string(f) + ".exr")).string()))
+            << "frame " << f;
+}
+
+void PrintTo(const InterruptCase& c, std::ostream* os) {
+    *os << c.name;
+}
+
+std::string CaseName(const ::testing::TestParamInfo<InterruptCase>& info) {
+    return info.param.name;
+}
+
+class Interrupts : public ::testing::TestWithParam<InterruptCase> {};
+
+TEST_P(Interrupts, MidFrameKeepsFinishedFramesAndNoPartialOne) {
+    const InterruptCase& c = GetParam();
+    const SceneDir dir(std::string("robust_interrupt_") + c.name);
+    const fs::path out = dir.path() / "out";
     dir.Write("scene.toml", TinyScene());
-    fs::create_directories(dir.path() / "out");
+    fs::create_directories(out);
     std::vector<std::string> args = {kSmear, "render", "scene.toml"};
     args.insert(args.end(), kSlowRender.begin(), kSlowRender.end());
     const pid_t pid = test::StartInBackground(args, dir.path(), dir.path() / "err.txt");
     ASSERT_GT(pid, 0);
-    ASSERT_TRUE(WaitForFrameStart(dir.path() / "out", "f.0002"));
-    ::kill(pid, SIGKILL);
+    ASSERT_TRUE(WaitForFrameStart(out, "f.0002")) << "frame 2 never started";
+    for (const int sig : c.signals) ::kill(pid, sig);
     int status = 0;
     ::waitpid(pid, &status, 0);
-    ASSERT_TRUE(WIFSIGNALED(status));
-    for (const std::string& name : Entries(dir.path() / "out"))
-        EXPECT_TRUE(name == "f.0001.exr" || name[0] == '.') << name << " under a final name";
+    const int sig = c.signals.back();
+    const std::string err = test::ReadFile(dir.path() / "err.txt");
+    const bool by_exit = WIFEXITED(status) && WEXITSTATUS(status) == 128 + sig;
+    const bool by_signal = WIFSIGNALED(status) && WTERMSIG(status) == sig;
+    EXPECT_TRUE((c.may_exit && by_exit) || (c.may_be_killed && by_signal))
+        << DescribeStatus(status) << "\n"
+        << err;
+    if (c.names_the_unwritten_frame) {
+        EXPECT_TRUE(Contains(err, "during frame 2, which was not written")) << err;
+    }
+    if (c.only_the_finished_frame) {
+        ASSERT_EQ(Entries(out), std::vector<std::string>{"f.0001.exr"})
+            << "no partial EXR, no temporary file";
+        EXPECT_TRUE(AllFinite((out / "f.0001.exr").string()));
+    } else {
+        for (const std::string& name : Entries(out))
+            EXPECT_TRUE(name == "f.0001.exr" || name[0] == '.') << name << " under a final name";
+    }
 
-    std::string resume = "render scene.toml --resume --quiet";
+    if (c.resume == InterruptCase::Resume::None) return;
+    const bool quiet = c.resume == InterruptCase::Resume::Completes;
+    const FileIdentity finished = Identify(out / "f.0001.exr");
+    std::string resume =
+        quiet ? "render scene.toml --resume --quiet" : "render scene.toml --resume";
     for (const std::string& a : kSlowRender) resume += " " + a;
     const RunResult r = Smear(resume, dir);
     ASSERT_EQ(r.exit_code, 0) << r.err;
-    for (int f = 1; f <= 4; ++f)
-        EXPECT_TRUE(AllFinite((dir.path() / ("out/f.000" + std::to_string(f) + ".exr")).string()));
+    if (quiet) {
+        ExpectFramesFinite(out, 1, 4);
+        return;
+    }
+    EXPECT_TRUE(Contains(r.err, "frame 1: ")) << r.err;
+    EXPECT_TRUE(Contains(r.err, "is complete, skipped (--resume)")) << r.err;
+    EXPECT_TRUE(Identify(out / "f.0001.exr") == finished)
+        << "the finished frame is neither rewritten nor replaced";
+    EXPECT_EQ(Entries(out),
+              (std::vector<std::string>{"f.0001.exr", "f.0002.exr", "f.0003.exr", "f.0004.exr"}));
+    ExpectFramesFinite(out, 2, 4);
 }
+
+INSTANTIATE_TEST_SUITE_P(Signals, Interrupts, ::testing::ValuesIn(kInterruptCases), CaseName);
 
 }  // namespace
 }  // namespace smear
