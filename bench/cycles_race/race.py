@@ -36,6 +36,10 @@ SCENES = [
     ("diffuse_env", os.path.join(HERE, "scenes", "diffuse_env.toml"), 1),
     ("demo", os.path.join(REPO, "scenes", "demo.toml"), 12),
     ("bench", os.path.join(REPO, "scenes", "bench.toml"), 24),
+    # What the first three lack: light only from emissive quads (and a moving
+    # rough metal ball); eight sphere lights of 100:1 power, a glass ball.
+    ("area_lights", os.path.join(HERE, "scenes", "area_lights.toml"), 12),
+    ("many_lights", os.path.join(HERE, "scenes", "many_lights.toml"), 1),
 ]
 
 # The per-pixel relative error's regulariser: (x - r)^2 / (r^2 + EPS). 0.01 is the
@@ -51,7 +55,8 @@ def parse_args():
     p.add_argument("--work", default=os.path.join(REPO, "build", "cycles_race"),
                    help="folder for renders and logs")
     p.add_argument("--results", help="markdown table (JSON beside it); default WORK/results.md")
-    p.add_argument("--scenes", nargs="+", help="subset of: " + " ".join(s[0] for s in SCENES))
+    p.add_argument("--scenes", nargs="+",
+                   help="subset (space- or comma-separated) of: " + " ".join(s[0] for s in SCENES))
     p.add_argument("--quick", action="store_true",
                    help="512-spp references and 4/16/64 spp (a few minutes)")
     p.add_argument("--spp", type=int, nargs="+", help="test spp (default 16 64 256)")
@@ -67,6 +72,8 @@ def parse_args():
         a.spp = [4, 16, 64] if a.quick else [16, 64, 256]
     if a.ref_spp is None:
         a.ref_spp = 512 if a.quick else 2048
+    if a.scenes:
+        a.scenes = [n for arg in a.scenes for n in arg.split(",") if n]
     a.results = a.results or os.path.join(a.work, "results.md")
     return a
 
