@@ -30,6 +30,31 @@ struct BounceDimensions {
     }
 };
 
+// One light sample: an emissive triangle with probability
+// emitter_probability, else the LightSet's choice; pdf includes the choice.
+std::optional<LightSample> SampleLight(const LightSet& lights, const EmissiveTriangles* emitters,
+                                       double emitter_probability, const glm::dvec3& p, double time,
+                                       const BounceDimensions& u) {
+    // The choice is drawn only when there is one to make (see Li).
+    double u_choice = lights.ChoosesALight() || emitters ? u.Get1D(kLightChoice) : 0.0;
+    const glm::dvec2 u_position = u.Get2D(kLightPosition);
+    if (emitters && u_choice < emitter_probability) {
+        // The same uniform value, stretched over the part that chose a triangle.
+        u_choice = std::min(u_choice / emitter_probability, kOneMinusEpsilon);
+        const std::optional<EmitterSample> es = emitters->Sample(p, u_choice, u_position, time);
+        if (!es) return std::nullopt;
+        return LightSample{es->wi, es->distance, es->radiance, emitter_probability * es->pdf,
+                           false};
+    }
+    if (emitters)
+        u_choice = std::min((u_choice - emitter_probability) / (1.0 - emitter_probability),
+                            kOneMinusEpsilon);
+    std::optional<LightSample> ls = lights.Sample(p, u_choice, u_position);
+    // A delta light's pdf is its choice probability: scaled alike.
+    if (ls) ls->pdf *= 1.0 - emitter_probability;
+    return ls;
+}
+
 scene::Material DefaultMaterial() {
     scene::Material m;
     m.name = "default";
@@ -76,8 +101,24 @@ PathSample EyeLightLi(const MaterialTable& materials, const Ray& camera_ray,
 }
 
 PathIntegrator::PathIntegrator(const FrameGeometry& geometry, const LightSet& lights,
-                               const MaterialTable& materials, int max_bounces)
-    : geometry_(&geometry), lights_(&lights), materials_(&materials), max_bounces_(max_bounces) {}
+                               const MaterialTable& materials, int max_bounces,
+                               const EmissiveTriangles* emitters)
+    : geometry_(&geometry),
+      lights_(&lights),
+      materials_(&materials),
+      max_bounces_(max_bounces),
+      emitters_(emitters && !emitters->empty() ? emitters : nullptr) {
+    if (!emitters_) return;
+    if (lights.empty()) {
+        emitter_probability_ = 1.0;
+        return;
+    }
+    // As LightSet shares between its kinds: the finite lights (spheres and
+    // triangles, by power) get half when an infinite light is sampled too.
+    const double finite_share = lights.SamplesInfiniteLights() ? 0.5 : 1.0;
+    const double triangles = emitters_->TotalPower(), spheres = lights.SpherePower();
+    emitter_probability_ = finite_share * triangles / (triangles + spheres);
+}
 
 PathSample PathIntegrator::Li(const Ray& camera_ray, double time, Sampler& sampler) const {
     return Li(camera_ray, time,
@@ -109,7 +150,8 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
             if (IsBlack(radiance)) return;
             double weight = 1.0;
             if (depth > 0 && !specular_bounce)
-                weight = PowerHeuristic(bsdf_pdf, lights_->Pdf(previous_point, ray.direction));
+                weight = PowerHeuristic(bsdf_pdf, (1.0 - emitter_probability_) *
+                                                      lights_->Pdf(previous_point, ray.direction));
             result.radiance += beta * radiance * weight;
         };
 
@@ -129,9 +171,14 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
             result.albedo = bsdf.Albedo();
             result.normal = hit->shading_normal;
         }
-        // Emissive triangles are not light-sampled: full weight.
         const glm::dvec3 emitted = bsdf.Emission();
-        if (!IsBlack(emitted)) result.radiance += beta * emitted;
+        if (!IsBlack(emitted)) {
+            double weight = 1.0;
+            if (depth > 0 && !specular_bounce && emitters_)
+                weight = PowerHeuristic(
+                    bsdf_pdf, emitter_probability_ * emitters_->Pdf(previous_point, *hit, time));
+            result.radiance += beta * emitted * weight;
+        }
 
         // Every bounce owns the same kDimensionsPerBounce dimensions whatever
         // happens below. A value depends on its dimension only, so those this
@@ -152,10 +199,9 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         const glm::dvec3& p = hit->position;
         const glm::dvec3& ng = hit->geometric_normal;
 
-        if (!bsdf.IsDelta() && !lights_->empty()) {
-            const double u_choice = lights_->ChoosesALight() ? u.Get1D(kLightChoice) : 0.0;
+        if (!bsdf.IsDelta() && (!lights_->empty() || emitters_)) {
             const std::optional<LightSample> ls =
-                lights_->Sample(p, u_choice, u.Get2D(kLightPosition));
+                SampleLight(*lights_, emitters_, emitter_probability_, p, time, u);
             if (ls && ls->pdf > 0.0 && !IsBlack(ls->radiance)) {
                 const glm::dvec3 wi = frame.ToLocal(ls->wi);
                 const glm::dvec3 f = bsdf.Evaluate(wo, wi) * std::abs(wi.z);

@@ -3,8 +3,10 @@
 // importance sampling (power heuristic) between light sampling and BSDF
 // sampling. Every ray of a path carries the camera sample's time.
 //
-// Emissive mesh materials are found only by BSDF-sampled rays (they are not
-// in the LightSet, so no NEE and no MIS weight for them: full weight).
+// Light sampling chooses between the LightSet (sphere, directional and
+// environment lights) and the emissive triangles (emitters.h), in proportion
+// to power among the finite lights as LightSet itself does; BSDF-sampled
+// rays that reach either kind are weighted against that same density.
 
 #include <cstdint>
 #include <glm/glm.hpp>
@@ -14,6 +16,7 @@
 #include "render/bsdf.h"
 #include "render/camera.h"
 #include "render/embree_scene.h"
+#include "render/emitters.h"
 #include "render/lights.h"
 #include "render/sampling.h"
 #include "scene/scene.h"
@@ -36,10 +39,10 @@ private:
 
 struct PathSample {
     glm::dvec3 radiance{0.0};
-    bool hit = false;            // the camera ray hit geometry or a sphere light
-    glm::dvec3 albedo{0.0};      // at the first hit (0 on a miss)
-    glm::dvec3 normal{0.0};      // world shading normal at the first hit
-    std::uint64_t rays = 0;      // rays traced, for the statistics
+    bool hit = false;        // the camera ray hit geometry or a sphere light
+    glm::dvec3 albedo{0.0};  // at the first hit (0 on a miss)
+    glm::dvec3 normal{0.0};  // world shading normal at the first hit
+    std::uint64_t rays = 0;  // rays traced, for the statistics
 };
 
 // What a camera sample computes.
@@ -58,8 +61,10 @@ PathSample EyeLightLi(const MaterialTable& materials, const Ray& camera_ray,
 
 class PathIntegrator {
 public:
+    // `emitters` may be null (no emissive triangles are light-sampled).
     PathIntegrator(const FrameGeometry& geometry, const LightSet& lights,
-                   const MaterialTable& materials, int max_bounces);
+                   const MaterialTable& materials, int max_bounces,
+                   const EmissiveTriangles* emitters = nullptr);
 
     // `time` is the fraction of the shutter interval (Embree's ray.time).
     // Consumes the sampler's dimensions from 3 on, 7 per bounce, in the order
@@ -84,6 +89,10 @@ private:
     const LightSet* lights_;
     const MaterialTable* materials_;
     int max_bounces_;
+    const EmissiveTriangles* emitters_;
+    // Probability that light sampling picks an emissive triangle rather than
+    // the LightSet: 0 without emitters, 1 without other sampled lights.
+    double emitter_probability_ = 0.0;
 };
 
 }  // namespace smear::render

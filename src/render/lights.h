@@ -70,6 +70,11 @@ public:
     // More than one light can be chosen: Sample() reads u_choice only then, so
     // callers may skip drawing it otherwise.
     bool ChoosesALight() const { return choosable_lights_ > 1; }
+    // For choosing between these lights and emissive triangles (emitters.h):
+    // the sphere lights' selection estimate (sum of power x luminance, W) and
+    // whether an environment map or directional light is light-sampled.
+    double SpherePower() const { return sphere_power_; }
+    bool SamplesInfiniteLights() const { return samples_infinite_lights_; }
     // Chooses a light (probability proportional to an estimate of its power) and samples it.
     // nullopt when the set is empty or nothing arrives along the sampled direction.
     std::optional<LightSample> Sample(const glm::dvec3& p, double u_choice, glm::dvec2 u) const;
@@ -124,7 +129,9 @@ private:
 
     std::vector<Entry> entries_;
     std::vector<Sphere> spheres_;
-    int choosable_lights_ = 0;         // entries with select_pdf > 0
+    int choosable_lights_ = 0;  // entries with select_pdf > 0
+    double sphere_power_ = 0.0;
+    bool samples_infinite_lights_ = false;
     bool escaped_is_constant_ = true;  // no map, no directional light with a disc
     std::vector<double> select_cdf_;   // over entries_, size entries_.size() + 1
     int environment_ = -1;             // into entries_

@@ -251,7 +251,8 @@ Renderer::Renderer(const scene::Scene& scene, Device& device)
         if (o.mesh >= static_cast<int>(scene.meshes.size()) ||
             o.material >= static_cast<int>(scene.materials.size()) ||
             o.parent >= static_cast<int>(scene.objects.size()))
-            throw std::invalid_argument("object " + o.name + ": mesh, material or parent index out of range");
+            throw std::invalid_argument("object " + o.name +
+                                        ": mesh, material or parent index out of range");
 }
 
 RenderedFrame Renderer::Render(const RenderOptions& options) const {
@@ -262,7 +263,8 @@ RenderedFrame Renderer::Render(const RenderOptions& options) const {
     stats.frame = options.frame;
     stats.spp = options.spp.value_or(settings.spp);
     stats.seed = options.seed.value_or(settings.seed);
-    if (stats.spp <= 0) throw std::invalid_argument(fmt::format("spp must be positive, got {}", stats.spp));
+    if (stats.spp <= 0)
+        throw std::invalid_argument(fmt::format("spp must be positive, got {}", stats.spp));
     if (options.tile_size <= 0) throw std::invalid_argument("tile size must be positive");
     if (!(options.motion_tolerance_pixels >= 0.0))
         throw std::invalid_argument("motion tolerance must be >= 0 pixels");
@@ -282,7 +284,9 @@ RenderedFrame Renderer::Render(const RenderOptions& options) const {
             stats.objects.push_back({scene.objects[m.object].name, static_cast<int>(m.steps.size()),
                                      m.tolerance, m.max_deviation});
 
-    const PathIntegrator integrator(geometry, lights_, materials_, settings.max_bounces);
+    // Emissive triangles are placed by this frame's instance transforms.
+    const EmissiveTriangles emitters(scene, materials_, geometry);
+    const PathIntegrator integrator(geometry, lights_, materials_, settings.max_bounces, &emitters);
 
     FrameBuffers& img = out.image;
     img.width = width;
@@ -497,16 +501,16 @@ std::string SceneSettingsHash(const scene::Scene& scene, const RenderOptions& op
         }
     }
     const scene::RenderSettings& s = scene.render;
-    h.Add(fmt::format("w{} h{} fps{} shutter{} pos{} curve{} rolling{} bounces{}", s.width, s.height,
-                      s.fps, s.shutter, static_cast<int>(s.shutter_position),
+    h.Add(fmt::format("w{} h{} fps{} shutter{} pos{} curve{} rolling{} bounces{}", s.width,
+                      s.height, s.fps, s.shutter, static_cast<int>(s.shutter_position),
                       static_cast<int>(s.shutter_curve), s.rolling_shutter, s.max_bounces));
     for (double v : s.shutter_table) h.AddValue(v);
     // No frame number: every frame of one render carries the same hash (the
     // frame is in smear/frame), so a farm status can tell a whole stale render
     // from the current one without knowing the settings.
-    h.Add(fmt::format("spp{} seed{} tol{} float{} variance{}",
-                      options.spp.value_or(s.spp), options.seed.value_or(s.seed),
-                      options.motion_tolerance_pixels, exr.full_float, exr.variance));
+    h.Add(fmt::format("spp{} seed{} tol{} float{} variance{}", options.spp.value_or(s.spp),
+                      options.seed.value_or(s.seed), options.motion_tolerance_pixels,
+                      exr.full_float, exr.variance));
     if (options.shading != Shading::PathTraced)
         h.Add(fmt::format("shading{}", static_cast<int>(options.shading)));
     return h.Hex();
@@ -562,7 +566,8 @@ image::ExrFrame MakeExrFrame(const scene::Scene& scene, const RenderedFrame& fra
     if (options.variance)
         // Always float: a well-converged pixel's variance underflows half.
         for (int c = 0; c < 3; ++c)
-            exr.channels.push_back({std::string(rgb[c]) + ".variance", Plane(b.variance, 3, c), false});
+            exr.channels.push_back(
+                {std::string(rgb[c]) + ".variance", Plane(b.variance, 3, c), false});
 
     std::string steps;
     for (const ObjectSteps& o : s.objects)

@@ -1,0 +1,80 @@
+#pragma once
+// Emissive mesh triangles as lights. Next-event estimation samples a point on
+// one of them, so a lamp modelled as an emissive quad (an OBJ panel, a glTF
+// emissive material) is found by shadow rays from every shading point, not
+// only by the few BSDF rays that happen to hit it; MIS against BSDF sampling
+// keeps large, nearby emitters clean too.
+//
+// A triangle is chosen with probability proportional to its emitted power
+// (luminance of the emission x world area at the shutter's centre) and a
+// point on it uniformly by area. The triangle is placed in the world at the
+// ray's time by the instance transform Embree interpolates, so a moving lamp
+// lights the scene from where Embree sees it. Emission is two-sided, as the
+// integrator adds it for a hit on either face.
+
+#include <glm/glm.hpp>
+#include <optional>
+#include <vector>
+
+#include "render/embree_scene.h"
+#include "render/sampling.h"
+#include "scene/scene.h"
+
+namespace smear::render {
+
+class MaterialTable;  // integrator.h
+
+struct EmitterSample {
+    glm::dvec3 wi;        // world, unit, from the shading point towards the triangle
+    double distance;      // to the sampled point
+    glm::dvec3 radiance;  // the triangle's emission
+    double pdf;           // solid angle, including the choice of the triangle
+};
+
+class EmissiveTriangles {
+public:
+    // Every triangle of every rendered object whose material emits.
+    EmissiveTriangles(const scene::Scene& scene, const MaterialTable& materials,
+                      const FrameGeometry& geometry);
+
+    bool empty() const { return emitters_.empty(); }
+    // Sum over triangles of 2 pi L A (W, luminance-weighted; both faces emit):
+    // comparable with sphere lights' power when choosing between kinds.
+    double TotalPower() const { return total_power_; }
+
+    // A point on one triangle as seen from p at shutter fraction `time`;
+    // nullopt when the sampled point is seen edge-on or coincides with p.
+    std::optional<EmitterSample> Sample(const glm::dvec3& p, double u_choice, glm::dvec2 u,
+                                        double time) const;
+    // The solid-angle density with which Sample() from p produces the
+    // direction to `hit`, a point on an emissive triangle found by a ray from
+    // p at `time`; 0 for a triangle that is not an emitter.
+    double Pdf(const glm::dvec3& p, const SurfaceHit& hit, double time) const;
+
+private:
+    struct Emitter {
+        int object;
+        unsigned primitive;
+        glm::dvec3 emission;
+        double weight;  // selection weight
+    };
+    struct WorldTriangle {
+        glm::dvec3 p0, p1, p2;
+    };
+    WorldTriangle Place(const Emitter& e, double time) const;
+
+    const scene::Scene* scene_;
+    const FrameGeometry* geometry_;
+    std::vector<Emitter> emitters_;
+    PiecewiseConstant1D choice_;
+    double total_weight_ = 0.0;
+    double total_power_ = 0.0;
+    // By object: emitter index of each primitive (-1: not emissive); empty
+    // for objects without emitters.
+    std::vector<std::vector<int>> emitter_of_primitive_;
+    // By object: the object-to-world transform when it does not move in the
+    // frame (so most lamps cost no transform lookup), else nullopt.
+    std::vector<std::optional<glm::dmat4>> static_transforms_;
+};
+
+}  // namespace smear::render
