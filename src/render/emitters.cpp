@@ -1,6 +1,7 @@
 #include "render/emitters.h"
 
 #include <cmath>
+#include <limits>
 
 #include "render/integrator.h"
 #include "render/lights.h"
@@ -40,6 +41,7 @@ EmissiveTriangles::EmissiveTriangles(const scene::Scene& scene, const MaterialTa
     emitter_of_primitive_.resize(static_cast<size_t>(objects));
     static_transforms_.resize(static_cast<size_t>(objects));
     std::vector<double> weights;
+    glm::dvec3 lower(std::numeric_limits<double>::infinity()), upper(-lower);
     for (int o = 0; o < objects; ++o) {
         const std::vector<anim::Transform>& steps = geometry.motions()[o].steps;
         if (steps.empty() || !MayEmit(scene, materials, o)) continue;  // not rendered, or dark
@@ -62,6 +64,10 @@ EmissiveTriangles::EmissiveTriangles(const scene::Scene& scene, const MaterialTa
             // A degenerate or black-luminance triangle is never chosen, and a
             // BSDF ray that finds it keeps its full weight (Pdf() is 0).
             if (!(weight > 0.0) || !std::isfinite(weight)) continue;
+            for (const glm::dvec3& v : {a, b, c}) {
+                lower = glm::min(lower, v);
+                upper = glm::max(upper, v);
+            }
             index[t] = static_cast<int>(emitters_.size());
             emitters_.push_back({o, static_cast<unsigned>(t), bsdf.Emission(), weight});
             weights.push_back(weight);
@@ -71,6 +77,14 @@ EmissiveTriangles::EmissiveTriangles(const scene::Scene& scene, const MaterialTa
     if (emitters_.empty()) return;
     choice_ = PiecewiseConstant1D(weights);
     total_power_ = 2.0 * kPi * total_weight_;
+    bounds_centre_ = 0.5 * (lower + upper);
+    bounds_radius_ = 0.5 * glm::length(upper - lower);
+}
+
+double EmissiveTriangles::Importance(const glm::dvec3& p, const glm::dvec3& n) const {
+    // A flat lamp has a zero-radius box in one axis only; the sphere around
+    // the box still holds it, which is all the bound needs.
+    return PointImportance(total_power_, bounds_centre_, bounds_radius_, p, n);
 }
 
 EmissiveTriangles::WorldTriangle EmissiveTriangles::Place(const Emitter& e, double time) const {

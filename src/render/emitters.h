@@ -41,6 +41,10 @@ public:
     // Sum over triangles of 2 pi L A (W, luminance-weighted; both faces emit):
     // comparable with sphere lights' power when choosing between kinds.
     double TotalPower() const { return total_power_; }
+    // PointImportance (lights.h) of all the triangles together, bounded by
+    // one sphere around them at the shutter's centre: how the integrator
+    // weighs them against sphere lights at p.
+    double Importance(const glm::dvec3& p, const glm::dvec3& n) const;
 
     // A point on one triangle as seen from p at shutter fraction `time`;
     // nullopt when the sampled point is seen edge-on or coincides with p.
@@ -69,6 +73,8 @@ private:
     PiecewiseConstant1D choice_;
     double total_weight_ = 0.0;
     double total_power_ = 0.0;
+    glm::dvec3 bounds_centre_{0.0};
+    double bounds_radius_ = 0.0;
     // By object: emitter index of each primitive (-1: not emissive); empty
     // for objects without emitters.
     std::vector<std::vector<int>> emitter_of_primitive_;

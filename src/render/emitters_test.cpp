@@ -262,12 +262,10 @@ TEST(EmitterLighting, FloorUnderTheLampMatchesTheViewFactor) {
         // The lamp is light-sampled: BSDF rays alone (cosine-weighted, hitting
         // it with probability F = 0.24) would leave each 64-sample pixel a
         // relative error of sqrt((1 - F) / (64 F)) = 0.22 from the lamp alone;
-        // measured with light sampling, 0.026-0.033. (With the sphere light, power
-        // decides the choice: the lamp gets a fifth of the samples, so the
-        // error is not a test of the lamp's sampling there.)
-        if (!c.sphere_light) {
-            EXPECT_LT(worst_relative_error, 0.06) << c.name;
-        }
+        // measured with light sampling, 0.025-0.034. With the sphere light,
+        // a choice by power alone would give the lamp a fifth of the samples
+        // (0.15 and 0.08 measured); by importance at the point it gets most.
+        EXPECT_LT(worst_relative_error, 0.06) << c.name;
     }
 }
 

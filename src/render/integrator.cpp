@@ -30,10 +30,12 @@ struct BounceDimensions {
     }
 };
 
-// One light sample: an emissive triangle with probability
-// emitter_probability, else the LightSet's choice; pdf includes the choice.
+// One light sample at p (normal n on wo's side): an emissive triangle with
+// probability emitter_probability, else the LightSet's choice; the pdf
+// includes the choice.
 std::optional<LightSample> SampleLight(const LightSet& lights, const EmissiveTriangles* emitters,
-                                       double emitter_probability, const glm::dvec3& p, double time,
+                                       double emitter_probability, const glm::dvec3& p,
+                                       const glm::dvec3& n, double time,
                                        const BounceDimensions& u) {
     // The choice is drawn only when there is one to make (see Li).
     double u_choice = lights.ChoosesALight() || emitters ? u.Get1D(kLightChoice) : 0.0;
@@ -49,7 +51,7 @@ std::optional<LightSample> SampleLight(const LightSet& lights, const EmissiveTri
     if (emitters)
         u_choice = std::min((u_choice - emitter_probability) / (1.0 - emitter_probability),
                             kOneMinusEpsilon);
-    std::optional<LightSample> ls = lights.Sample(p, u_choice, u_position);
+    std::optional<LightSample> ls = lights.Sample(p, n, u_choice, u_position);
     // A delta light's pdf is its choice probability: scaled alike.
     if (ls) ls->pdf *= 1.0 - emitter_probability;
     return ls;
@@ -107,17 +109,21 @@ PathIntegrator::PathIntegrator(const FrameGeometry& geometry, const LightSet& li
       lights_(&lights),
       materials_(&materials),
       max_bounces_(max_bounces),
-      emitters_(emitters && !emitters->empty() ? emitters : nullptr) {
-    if (!emitters_) return;
-    if (lights.empty()) {
-        emitter_probability_ = 1.0;
-        return;
-    }
+      emitters_(emitters && !emitters->empty() ? emitters : nullptr) {}
+
+double PathIntegrator::EmitterProbability(const glm::dvec3& p, const glm::dvec3& n) const {
+    if (!emitters_) return 0.0;
+    if (lights_->empty()) return 1.0;
     // As LightSet shares between its kinds: the finite lights (spheres and
-    // triangles, by power) get half when an infinite light is sampled too.
-    const double finite_share = lights.SamplesInfiniteLights() ? 0.5 : 1.0;
-    const double triangles = emitters_->TotalPower(), spheres = lights.SpherePower();
-    emitter_probability_ = finite_share * triangles / (triangles + spheres);
+    // the triangles together) by importance at p, with half of the choice
+    // when an infinite light is sampled too. Without per-point importance
+    // (too many lights) both are weighed by power.
+    const bool per_point = lights_->ChoosesPerPoint() || lights_->SpherePower() == 0.0;
+    const double triangles = per_point ? emitters_->Importance(p, n) : emitters_->TotalPower();
+    const double spheres = lights_->SphereImportance(p, n);
+    if (!(triangles + spheres > 0.0)) return 0.0;
+    const double finite_share = lights_->SamplesInfiniteLights() ? 0.5 : 1.0;
+    return finite_share * triangles / (triangles + spheres);
 }
 
 PathSample PathIntegrator::Li(const Ray& camera_ray, double time, Sampler& sampler) const {
@@ -134,7 +140,10 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
     int bounce_dimension = sampler.dimension();
     bool specular_bounce = false;  // the last bounce was a delta lobe: no MIS for what it hits
     double bsdf_pdf = 0.0;         // solid-angle pdf of the last BSDF-sampled direction
-    glm::dvec3 previous_point(0.0);
+    // Where the last bounce was and how its light sampling chose, for the MIS
+    // weight of a light this ray reaches.
+    glm::dvec3 previous_point(0.0), previous_normal(0.0);
+    double previous_emitter_probability = 0.0;
     constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
     for (int depth = 0;; ++depth) {
@@ -150,8 +159,9 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
             if (IsBlack(radiance)) return;
             double weight = 1.0;
             if (depth > 0 && !specular_bounce)
-                weight = PowerHeuristic(bsdf_pdf, (1.0 - emitter_probability_) *
-                                                      lights_->Pdf(previous_point, ray.direction));
+                weight = PowerHeuristic(
+                    bsdf_pdf, (1.0 - previous_emitter_probability) *
+                                  lights_->Pdf(previous_point, previous_normal, ray.direction));
             result.radiance += beta * radiance * weight;
         };
 
@@ -175,8 +185,8 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         if (!IsBlack(emitted)) {
             double weight = 1.0;
             if (depth > 0 && !specular_bounce && emitters_)
-                weight = PowerHeuristic(
-                    bsdf_pdf, emitter_probability_ * emitters_->Pdf(previous_point, *hit, time));
+                weight = PowerHeuristic(bsdf_pdf, previous_emitter_probability *
+                                                      emitters_->Pdf(previous_point, *hit, time));
             result.radiance += beta * emitted * weight;
         }
 
@@ -199,9 +209,13 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         const glm::dvec3& p = hit->position;
         const glm::dvec3& ng = hit->geometric_normal;
 
+        // The shading normal on wo's side: the hemisphere diffuse and metal
+        // scatter into, where light sampling looks for lights.
+        const glm::dvec3 normal = wo.z < 0.0 ? -hit->shading_normal : hit->shading_normal;
+        const double emitter_probability = EmitterProbability(p, normal);
         if (!bsdf.IsDelta() && (!lights_->empty() || emitters_)) {
             const std::optional<LightSample> ls =
-                SampleLight(*lights_, emitters_, emitter_probability_, p, time, u);
+                SampleLight(*lights_, emitters_, emitter_probability, p, normal, time, u);
             if (ls && ls->pdf > 0.0 && !IsBlack(ls->radiance)) {
                 const glm::dvec3 wi = frame.ToLocal(ls->wi);
                 const glm::dvec3 f = bsdf.Evaluate(wo, wi) * std::abs(wi.z);
@@ -230,6 +244,8 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         specular_bounce = bs->is_delta;
         bsdf_pdf = bs->pdf;
         previous_point = p;
+        previous_normal = normal;
+        previous_emitter_probability = emitter_probability;
         const glm::dvec3 wi_world = frame.FromLocal(bs->wi);
         ray = Ray{OffsetRayOrigin(p, ng, wi_world), wi_world};
 

@@ -4,9 +4,10 @@
 // sampling. Every ray of a path carries the camera sample's time.
 //
 // Light sampling chooses between the LightSet (sphere, directional and
-// environment lights) and the emissive triangles (emitters.h), in proportion
-// to power among the finite lights as LightSet itself does; BSDF-sampled
-// rays that reach either kind are weighted against that same density.
+// environment lights) and the emissive triangles (emitters.h), weighing the
+// finite lights by their importance at the shading point (power / distance^2,
+// bounded by the surface's horizon) as LightSet weighs its spheres; BSDF-
+// sampled rays that reach either kind are weighted against that same density.
 
 #include <cstdint>
 #include <glm/glm.hpp>
@@ -89,10 +90,12 @@ private:
     const LightSet* lights_;
     const MaterialTable* materials_;
     int max_bounces_;
+    // Probability that light sampling at p (normal n on wo's side) picks an
+    // emissive triangle rather than the LightSet: 0 without emitters, 1
+    // without other sampled lights.
+    double EmitterProbability(const glm::dvec3& p, const glm::dvec3& n) const;
+
     const EmissiveTriangles* emitters_;
-    // Probability that light sampling picks an emissive triangle rather than
-    // the LightSet: 0 without emitters, 1 without other sampled lights.
-    double emitter_probability_ = 0.0;
 };
 
 }  // namespace smear::render

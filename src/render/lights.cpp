@@ -80,6 +80,25 @@ double Luminance(const glm::dvec3& rgb) {
     return 0.2126 * rgb.x + 0.7152 * rgb.y + 0.0722 * rgb.z;
 }
 
+double PointImportance(double power, const glm::dvec3& centre, double radius, const glm::dvec3& p,
+                       const glm::dvec3& n) {
+    const glm::dvec3 to_centre = centre - p;
+    const double d2 = glm::dot(to_centre, to_centre);
+    const double r2 = radius * radius;
+    if (d2 <= r2) return power / r2;
+    if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) return power / d2;
+    // The angle a between the axis and n, less the cone's half angle t:
+    // cos(a - t) when the cone does not reach the normal, else 1.
+    const double d = std::sqrt(d2);
+    const double cos_a = glm::dot(to_centre, n) / d;
+    const double sin_t2 = r2 / d2;
+    const double cos_t = std::sqrt(std::max(0.0, 1.0 - sin_t2));
+    if (cos_a >= cos_t) return power / d2;
+    const double sin_a = std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
+    const double bound = cos_a * cos_t + sin_a * std::sqrt(sin_t2);
+    return bound > 0.0 ? power / d2 * bound : 0.0;
+}
+
 glm::dvec3 EquirectDirection(glm::dvec2 uv) {
     double theta = kPi * uv.y;
     double phi = 2.0 * kPi * (uv.x - 0.5);
@@ -252,6 +271,7 @@ LightSet::LightSet(const std::vector<scene::Light>& lights) {
                 ? (finite_total > 0.0 ? finite_share * weights[k] / finite_total : 0.0)
                 : (infinite_total > 0.0 ? infinite_share * weights[k] / infinite_total : 0.0);
         entries_[k].select_pdf = p;
+        entries_[k].weight = weights[k];
         select_cdf_[k + 1] = select_cdf_[k] + p;
         if (p > 0.0) ++choosable_lights_;
     }
@@ -261,6 +281,77 @@ LightSet::LightSet(const std::vector<scene::Light>& lights) {
         if (e.type == scene::Light::Type::Directional && !e.is_delta) escaped_is_constant_ = false;
     }
     if (env_map_) escaped_is_constant_ = false;
+    infinite_weight_ = infinite_total;
+    chooses_per_point_ = !spheres_.empty() && entries_.size() <= kMaxLightsChosenPerPoint;
+}
+
+double LightSet::SphereImportance(const glm::dvec3& p, const glm::dvec3& n) const {
+    if (!chooses_per_point_) return sphere_power_;
+    double sum = 0.0;
+    for (const Entry& e : entries_)
+        if (e.type == scene::Light::Type::Sphere)
+            sum += PointImportance(e.weight, e.position, e.radius, p, n);
+    return sum;
+}
+
+void LightSet::ChoiceAt(const glm::dvec3& p, const glm::dvec3& n, double* probabilities) const {
+    const size_t count = entries_.size();
+    if (!chooses_per_point_) {
+        for (size_t k = 0; k < count; ++k) probabilities[k] = entries_[k].select_pdf;
+        return;
+    }
+    double finite = 0.0;
+    for (size_t k = 0; k < count; ++k) {
+        const Entry& e = entries_[k];
+        probabilities[k] = e.type == scene::Light::Type::Sphere
+                               ? PointImportance(e.weight, e.position, e.radius, p, n)
+                               : 0.0;
+        finite += probabilities[k];
+    }
+    // As the constructor shares between the kinds, with the spheres' weight
+    // taken at this point (all of it to the infinite lights when no sphere can
+    // light it).
+    const bool infinite = infinite_weight_ > 0.0;
+    const double finite_share = finite > 0.0 ? (infinite ? 0.5 : 1.0) : 0.0;
+    const double infinite_share = infinite ? 1.0 - finite_share : 0.0;
+    for (size_t k = 0; k < count; ++k) {
+        const Entry& e = entries_[k];
+        probabilities[k] = e.type == scene::Light::Type::Sphere
+                               ? (finite > 0.0 ? finite_share * probabilities[k] / finite : 0.0)
+                               : (infinite ? infinite_share * e.weight / infinite_weight_ : 0.0);
+    }
+}
+
+double LightSet::MixturePdf(const double* probabilities, const glm::dvec3& p,
+                            const glm::dvec3& wi) const {
+    double pdf = 0.0;
+    for (size_t k = 0; k < entries_.size(); ++k)
+        if (probabilities[k] > 0.0) pdf += probabilities[k] * EntryPdf(entries_[k], p, wi);
+    return pdf;
+}
+
+double LightSet::Pdf(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& wi_in) const {
+    if (!chooses_per_point_) return Pdf(p, wi_in);
+    double probabilities[kMaxLightsChosenPerPoint];
+    ChoiceAt(p, n, probabilities);
+    return MixturePdf(probabilities, p, glm::normalize(wi_in));
+}
+
+std::optional<LightSample> LightSet::Sample(const glm::dvec3& p, const glm::dvec3& n,
+                                            double u_choice, glm::dvec2 u) const {
+    if (!chooses_per_point_) return Sample(p, u_choice, u);
+    double probabilities[kMaxLightsChosenPerPoint];
+    ChoiceAt(p, n, probabilities);
+    int chosen = -1;
+    double cumulative = 0.0;
+    for (size_t k = 0; k < entries_.size(); ++k) {
+        if (!(probabilities[k] > 0.0)) continue;
+        chosen = static_cast<int>(k);  // the last one if u_choice rounds past the end
+        cumulative += probabilities[k];
+        if (u_choice < cumulative) break;
+    }
+    if (chosen < 0) return std::nullopt;  // no light can reach this point
+    return SampleChosen(chosen, probabilities[chosen], probabilities, p, u);
 }
 
 bool LightSet::empty() const {
@@ -336,6 +427,14 @@ std::optional<LightSample> LightSet::Sample(const glm::dvec3& p, double u_choice
             1;
     k = std::clamp(k, 0, static_cast<int>(entries_.size()) - 1);
     while (k > 0 && entries_[k].select_pdf == 0.0) --k;  // only when u_choice rounds past the end
+    return SampleChosen(k, entries_[k].select_pdf, nullptr, p, u);
+}
+
+// Samples entry k, chosen with `probability`; the pdf is the mixture over
+// `probabilities` (nullptr: the static choice, Pdf(p, wi)).
+std::optional<LightSample> LightSet::SampleChosen(int k, double probability,
+                                                  const double* probabilities, const glm::dvec3& p,
+                                                  glm::dvec2 u) const {
     const Entry& e = entries_[k];
 
     glm::dvec3 wi;
@@ -359,7 +458,7 @@ std::optional<LightSample> LightSet::Sample(const glm::dvec3& p, double u_choice
             if (e.is_delta) {
                 // A sphere light in front of the sun shades it.
                 if (IntersectSpheres(p, e.to_light, kInfinity)) return std::nullopt;
-                return LightSample{e.to_light, kInfinity, e.radiance, e.select_pdf, true};
+                return LightSample{e.to_light, kInfinity, e.radiance, probability, true};
             }
             wi = Frame::FromZ(e.to_light)
                      .FromLocal(SampleUniformConeOneMinusCos(u, e.one_minus_cos_half_angle));
@@ -384,7 +483,7 @@ std::optional<LightSample> LightSet::Sample(const glm::dvec3& p, double u_choice
     } else {
         s.radiance = Escaped(wi);
     }
-    s.pdf = Pdf(p, wi);
+    s.pdf = probabilities ? MixturePdf(probabilities, p, wi) : Pdf(p, wi);
     if (!(s.pdf > 0.0) || (s.radiance.x <= 0.0 && s.radiance.y <= 0.0 && s.radiance.z <= 0.0))
         return std::nullopt;
     return s;

@@ -57,6 +57,14 @@ glm::dvec2 EquirectUv(const glm::dvec3& d);  // d unit; u, v in [0,1]
 
 double Luminance(const glm::dvec3& rgb);  // Rec. 709 / sRGB primaries
 
+// How much a light of `power` bounded by the sphere (centre, radius) may
+// contribute at p on a surface of normal n (unit, or 0 for none): power /
+// distance^2 (power / radius^2 inside), times the largest cosine to n over the
+// sphere's cone, 0 when the sphere is wholly below the surface. An estimate
+// for choosing lights (pbrt-v4's light-bounds importance, for one sphere).
+double PointImportance(double power, const glm::dvec3& centre, double radius, const glm::dvec3& p,
+                       const glm::dvec3& n);
+
 class LightSet {
 public:
     // Environment maps (lat-long EXR, or HDR/PNG/... through the OIIO plugin; equirectangular,
@@ -81,6 +89,22 @@ public:
     // Pdf (solid angle, including selection) that Sample would produce direction wi from p,
     // for MIS when a BSDF-sampled ray reaches a light. 0 for delta lights.
     double Pdf(const glm::dvec3& p, const glm::dvec3& wi) const;
+
+    // The same with the choice made for the shading point: each sphere light
+    // weighted by PointImportance (power / distance^2, bounded by how high it
+    // can stand above the surface of normal n: 0 when wholly below), the
+    // infinite lights keeping their share as above. n is the normal on wo's
+    // side (the hemisphere the BSDF scatters into), or 0 for no surface. With
+    // more than kMaxLightsChosenPerPoint lights the choice is by power alone.
+    std::optional<LightSample> Sample(const glm::dvec3& p, const glm::dvec3& n, double u_choice,
+                                      glm::dvec2 u) const;
+    double Pdf(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& wi) const;
+    // The sum of the sphere lights' PointImportance at (p, n) when the choice
+    // is per point, else SpherePower(): how the integrator weighs them against
+    // emissive triangles.
+    double SphereImportance(const glm::dvec3& p, const glm::dvec3& n) const;
+    bool ChoosesPerPoint() const { return chooses_per_point_; }
+    static constexpr size_t kMaxLightsChosenPerPoint = 64;
     // Sphere lights are not Embree geometry: rays test them here analytically.
     // Nearest hit with 0 < t < t_max along o + t d (d need not be unit; distance is that t).
     // A sphere emits the same radiance from both faces, so a ray starting inside
@@ -107,6 +131,7 @@ private:
         double one_minus_cos_half_angle = 0.0;
         bool is_delta = false;
         double select_pdf = 0.0;
+        double weight = 0.0;  // the power estimate select_pdf is proportional to within its kind
     };
     struct EnvironmentMap {
         int width = 0;
@@ -117,6 +142,11 @@ private:
     };
 
     double EntryPdf(const Entry& e, const glm::dvec3& p, const glm::dvec3& wi) const;
+    // Choice probabilities at (p, n) into probabilities[0, entries_.size()).
+    void ChoiceAt(const glm::dvec3& p, const glm::dvec3& n, double* probabilities) const;
+    std::optional<LightSample> SampleChosen(int k, double probability, const double* probabilities,
+                                            const glm::dvec3& p, glm::dvec2 u) const;
+    double MixturePdf(const double* probabilities, const glm::dvec3& p, const glm::dvec3& wi) const;
     glm::dvec3 EnvironmentRadiance(const glm::dvec3& d) const;
 
     // The sphere lights again, packed: every ray tests them (IntersectSpheres).
@@ -132,6 +162,8 @@ private:
     int choosable_lights_ = 0;  // entries with select_pdf > 0
     double sphere_power_ = 0.0;
     bool samples_infinite_lights_ = false;
+    double infinite_weight_ = 0.0;  // sum of the infinite lights' weights
+    bool chooses_per_point_ = false;
     bool escaped_is_constant_ = true;  // no map, no directional light with a disc
     std::vector<double> select_cdf_;   // over entries_, size entries_.size() + 1
     int environment_ = -1;             // into entries_

@@ -170,14 +170,22 @@ TEST(LightSet, SphereIrradianceMatchesAnalytic) {
 // heuristic with the densities Sample() and Pdf() report. A light the set leaves
 // out of light sampling (a constant environment) must be found by the cosine
 // samples alone, at full weight.
+// With per_point, the light is chosen for (p, n) (the integrator's way).
 Estimate IrradianceByMis(const LightSet& lights, const glm::dvec3& p, const glm::dvec3& n,
-                         int count, uint64_t seed) {
+                         int count, uint64_t seed, bool per_point = false) {
     std::mt19937_64 rng(seed);
     const Frame frame = Frame::FromZ(n);
     double sum = 0.0, sum2 = 0.0;
+    const auto sample = [&](double u_choice, glm::dvec2 u) {
+        return per_point ? lights.Sample(p, n, u_choice, u) : lights.Sample(p, u_choice, u);
+    };
+    const auto pdf = [&](const glm::dvec3& wi) {
+        return per_point ? lights.Pdf(p, n, wi) : lights.Pdf(p, wi);
+    };
     for (int i = 0; i < count; ++i) {
         double v = 0.0;
-        if (auto s = lights.Sample(p, Uniform(rng), {Uniform(rng), Uniform(rng)})) {
+        if (auto s = sample(Uniform(rng), {Uniform(rng), Uniform(rng)})) {
+            EXPECT_EQ(pdf(s->wi), s->pdf);
             const double cos = std::max(0.0, glm::dot(n, s->wi));
             v += s->radiance.x * cos / s->pdf * PowerHeuristic(s->pdf, CosineHemispherePdf(cos));
         }
@@ -187,13 +195,81 @@ Estimate IrradianceByMis(const LightSet& lights, const glm::dvec3& p, const glm:
         if (bsdf_pdf > 0.0) {
             const auto hit = lights.IntersectSpheres(p, wi, kInf);
             const double radiance = hit ? hit->radiance.x : lights.Escaped(wi).x;
-            v += radiance * local.z / bsdf_pdf * PowerHeuristic(bsdf_pdf, lights.Pdf(p, wi));
+            v += radiance * local.z / bsdf_pdf * PowerHeuristic(bsdf_pdf, pdf(wi));
         }
         sum += v;
         sum2 += v * v;
     }
     double mean = sum / count;
     return {mean, std::sqrt(std::max(0.0, sum2 / count - mean * mean) / count)};
+}
+
+TEST(PointImportance, PowerOverDistanceSquaredBoundedByTheHorizon) {
+    const glm::dvec3 up(0, 1, 0), none(0.0);
+    struct Case {
+        const char* name;
+        glm::dvec3 centre;
+        double radius;
+        glm::dvec3 n;
+        double expected;
+    };
+    const double s = std::sqrt(0.5);  // a cone of half-angle 45 degrees at distance 2 ...
+    const Case cases[] = {
+        {"overhead", {0, 2, 0}, 0.5, up, 100.0 / 4.0},
+        {"no surface", {0, -2, 0}, 0.5, none, 100.0 / 4.0},
+        {"around the point", {0, 0.1, 0}, 0.5, up, 100.0 / 0.25},
+        {"wholly below", {0, -2, 0}, 0.5, up, 0.0},
+        // ... whose axis is 30 degrees below the horizon: cos(120 - 45 degrees).
+        {"partly below",
+         {2 * std::cos(kPi / 6), -2 * std::sin(kPi / 6), 0},
+         2 * s,
+         up,
+         100.0 / 4.0 * std::cos(kPi * 75.0 / 180.0)},
+        // Axis 60 degrees from the normal, cone 45: cos(15 degrees).
+        {"tilted",
+         {2 * std::sin(kPi / 3), 2 * std::cos(kPi / 3), 0},
+         2 * s,
+         up,
+         100.0 / 4.0 * std::cos(kPi / 12)},
+        // The cone holds the normal: nothing to bound.
+        {"cone holds the normal",
+         {2 * std::sin(kPi / 6), 2 * std::cos(kPi / 6), 0},
+         2 * s,
+         up,
+         100.0 / 4.0},
+    };
+    for (const Case& c : cases)
+        // Double arithmetic on values of order 1-400: 1e-12 relative.
+        EXPECT_NEAR(PointImportance(100.0, c.centre, c.radius, {0, 0, 0}, c.n), c.expected,
+                    1e-12 * (1.0 + c.expected))
+            << c.name;
+}
+
+TEST(LightSet, ChoicePerPointIsUnbiasedAndFavoursTheLightsThatMatter) {
+    // A dim lamp close overhead, a bright one far off, one below the floor and
+    // a sky map: chosen for the point, the lamp below is never sampled (it
+    // cannot light the floor), and the near lamp gets most of the finite share.
+    const glm::dvec3 near_c(0.3, 1.0, 0.0), far_c(-20.0, 15.0, 4.0), below_c(0.0, -2.0, 0.0);
+    const double r = 0.2;
+    LightSet lights(
+        {Sphere(near_c, r, 40.0), Sphere(far_c, r, 4000.0), Sphere(below_c, r, 4000.0)});
+    const glm::dvec3 p(0.0), n(0, 1, 0);
+    double analytic = 0.0;
+    for (const auto& [c, power] : {std::pair{near_c, 40.0}, std::pair{far_c, 4000.0}}) {
+        const glm::dvec3 axis = glm::normalize(c - p);
+        analytic += SphereRadiance(power, r) * kPi * r * r / glm::dot(c - p, c - p) *
+                    glm::dot(n, axis);  // caps wholly above the floor (see above)
+    }
+    EXPECT_EQ(lights.Pdf(p, n, glm::normalize(below_c - p)), 0.0);
+    EXPECT_GT(lights.Pdf(p, glm::normalize(below_c - p)), 0.0);  // the power-only choice
+    const Estimate per_point = IrradianceByMis(lights, p, n, 200000, 21, true);
+    const Estimate by_power = IrradianceByMis(lights, p, n, 200000, 21, false);
+    // 5 standard errors each.
+    EXPECT_NEAR(per_point.mean, analytic, 5.0 * per_point.standard_error);
+    EXPECT_NEAR(by_power.mean, analytic, 5.0 * by_power.standard_error);
+    // By power the near lamp gets 40 / 8040 of the light samples although it
+    // gives 90% of the light: measured, standard errors 0.00021 against 0.032.
+    EXPECT_LT(per_point.standard_error, 0.1 * by_power.standard_error);
 }
 
 TEST(LightSet, MixturePdfAndOcclusionBetweenLights) {
