@@ -62,7 +62,7 @@ constexpr double kLampHeight = 1.0, kLampHalfSide = 0.5, kLampRadiance = 2.0, kA
 // above the origin, moving from x = -travel to x = +travel over the frame's
 // one-second shutter; the camera, below the lamp, sees only the floor around
 // the origin (8x8 pixels over +-1.5 cm there). Direct light only.
-scene::Scene LampScene(double travel, int spp) {
+scene::Scene LampScene(double travel, int spp, glm::dvec3 shift = glm::dvec3(0.0)) {
     scene::Scene s;
     s.render.width = s.render.height = 8;
     s.render.spp = spp;
@@ -71,18 +71,20 @@ scene::Scene LampScene(double travel, int spp) {
     s.render.first_frame = s.render.last_frame = 0;
     s.render.max_bounces = 1;
     s.camera.fov_y = 2.0 * std::atan(0.005);
-    s.camera.track = TrackThrough({{0.0, 0.5, 3.0}}, {0.0},
+    s.camera.track = TrackThrough({shift + glm::dvec3(0.0, 0.5, 3.0)}, {0.0},
                                   anim::QuatFromAxisAngle({1, 0, 0}, -std::atan2(0.5, 3.0)));
     scene::Material floor;
     floor.color = glm::dvec3(kAlbedo);
     AddObject(s, "floor", AddSquareMesh(s, 0.0f, 50.0f), AddMaterial(s, floor),
-              TrackThrough({{0, 0, 0}}, {0.0}));
+              TrackThrough({shift}, {0.0}));
     scene::Material lamp;
     lamp.name = "lamp";
     lamp.type = scene::Material::Type::Emissive;
     lamp.emission = glm::dvec3(kLampRadiance);
     AddObject(s, "lamp", AddSquareMesh(s, static_cast<float>(kLampHeight), kLampHalfSide),
-              AddMaterial(s, lamp), TrackThrough({{-travel, 0, 0}, {travel, 0, 0}}, {-0.5, 0.5}));
+              AddMaterial(s, lamp),
+              TrackThrough({shift + glm::dvec3(-travel, 0, 0), shift + glm::dvec3(travel, 0, 0)},
+                           {-0.5, 0.5}));
     return s;
 }
 
@@ -202,6 +204,7 @@ TEST(EmitterLighting, FloorUnderTheLampMatchesTheViewFactor) {
         double travel;  // of the lamp over the shutter, each way
         double sky;     // constant environment radiance (0: none)
         bool sphere_light;
+        glm::dvec3 shift{0.0};  // of the whole scene
     };
     const Case cases[] = {
         {"static lamp", 0.0, 0.0, false},
@@ -209,11 +212,16 @@ TEST(EmitterLighting, FloorUnderTheLampMatchesTheViewFactor) {
         {"lamp under a sky", 0.0, 0.4, false},
         {"lamp and a sphere light", 0.0, 0.0, true},
         {"moving lamp, sky and a sphere light", 0.3, 0.4, true},
+        // Far from the origin the shadow ray's start moves off the floor by
+        // 5e-5 x 81 m, 40 times the 1e-4 x 1 m it stops short of the lamp:
+        // aimed from the floor point, it used to end inside the lamp.
+        {"static lamp 80 m from the origin", 0.0, 0.0, false, {80.0, 0.0, -30.0}},
+        {"moving lamp 80 m from the origin", 0.3, 0.4, true, {80.0, 0.0, -30.0}},
     };
     constexpr double kSphereRadius = 0.1, kSpherePower = 50.0;
     const glm::dvec3 sphere_position(2.0, 1.5, 0.0);  // 2.5 m away, cos 0.6 to the floor
     for (const Case& c : cases) {
-        scene::Scene s = LampScene(c.travel, 64);
+        scene::Scene s = LampScene(c.travel, 64, c.shift);
         if (c.sky > 0.0) {
             scene::Light sky;
             sky.type = scene::Light::Type::Environment;
@@ -225,7 +233,7 @@ TEST(EmitterLighting, FloorUnderTheLampMatchesTheViewFactor) {
         if (c.sphere_light) {
             scene::Light sphere;
             sphere.type = scene::Light::Type::Sphere;
-            sphere.position = sphere_position;
+            sphere.position = c.shift + sphere_position;
             sphere.radius = kSphereRadius;
             sphere.power = kSpherePower;
             sphere.color = glm::dvec3(1.0);

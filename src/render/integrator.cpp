@@ -30,6 +30,27 @@ struct BounceDimensions {
     }
 };
 
+// Whether anything hides the light sample from p. The ray starts off the
+// surface (OffsetRayOrigin) and, for a light at a finite distance, aims from
+// there at the sampled point and stops just short of it: measured from p
+// instead, the offset (which grows with the coordinates' magnitude) could
+// carry the ray's end onto the light, and an emissive triangle, which is
+// Embree geometry, would then shadow itself.
+bool ShadowRayBlocked(const FrameGeometry& geometry, const glm::dvec3& p, const glm::dvec3& ng,
+                      const LightSample& light, double time) {
+    const glm::dvec3 origin = OffsetRayOrigin(p, ng, light.wi);
+    if (!std::isfinite(light.distance))
+        return geometry.Occluded(Ray{origin, light.wi}, std::numeric_limits<double>::infinity(),
+                                 time);
+    const glm::dvec3 to_light = p + light.distance * light.wi - origin;
+    const double length = glm::length(to_light);
+    if (!(length > 0.0)) return false;
+    // 1e-4 relative is far above Embree's float error on the hit distance
+    // (~1e-7 relative, more only at grazing angles, where the light's cosine
+    // makes the sample's contribution vanish anyway).
+    return geometry.Occluded(Ray{origin, to_light / length}, length * (1.0 - 1e-4), time);
+}
+
 // One light sample at p (normal n on wo's side): an emissive triangle with
 // probability emitter_probability, else the LightSet's choice; the pdf
 // includes the choice.
@@ -220,13 +241,8 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
                 const glm::dvec3 wi = frame.ToLocal(ls->wi);
                 const glm::dvec3 f = bsdf.Evaluate(wo, wi) * std::abs(wi.z);
                 if (!IsBlack(f)) {
-                    const Ray shadow{OffsetRayOrigin(p, ng, ls->wi), ls->wi};
-                    // Stop short of the light's surface (the offset moved the
-                    // origin by far less than this).
-                    const double t_max =
-                        std::isfinite(ls->distance) ? ls->distance * (1.0 - 1e-4) : kInfinity;
                     ++result.rays;
-                    if (!geometry_->Occluded(shadow, t_max, time)) {
+                    if (!ShadowRayBlocked(*geometry_, p, ng, *ls, time)) {
                         const double weight =
                             ls->is_delta ? 1.0 : PowerHeuristic(ls->pdf, bsdf.Pdf(wo, wi));
                         result.radiance += beta * f * ls->radiance * (weight / ls->pdf);

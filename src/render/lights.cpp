@@ -283,6 +283,9 @@ LightSet::LightSet(const std::vector<scene::Light>& lights) {
     if (env_map_) escaped_is_constant_ = false;
     infinite_weight_ = infinite_total;
     chooses_per_point_ = !spheres_.empty() && entries_.size() <= kMaxLightsChosenPerPoint;
+    // With one light to choose the choice is the same everywhere (a light
+    // below the surface gets no BSDF rays and contributes 0 when sampled).
+    samples_per_point_ = chooses_per_point_ && choosable_lights_ > 1;
 }
 
 double LightSet::SphereImportance(const glm::dvec3& p, const glm::dvec3& n) const {
@@ -331,7 +334,7 @@ double LightSet::MixturePdf(const double* probabilities, const glm::dvec3& p,
 }
 
 double LightSet::Pdf(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& wi_in) const {
-    if (!chooses_per_point_) return Pdf(p, wi_in);
+    if (!samples_per_point_) return Pdf(p, wi_in);
     double probabilities[kMaxLightsChosenPerPoint];
     ChoiceAt(p, n, probabilities);
     return MixturePdf(probabilities, p, glm::normalize(wi_in));
@@ -339,7 +342,7 @@ double LightSet::Pdf(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3&
 
 std::optional<LightSample> LightSet::Sample(const glm::dvec3& p, const glm::dvec3& n,
                                             double u_choice, glm::dvec2 u) const {
-    if (!chooses_per_point_) return Sample(p, u_choice, u);
+    if (!samples_per_point_) return Sample(p, u_choice, u);
     double probabilities[kMaxLightsChosenPerPoint];
     ChoiceAt(p, n, probabilities);
     int chosen = -1;

@@ -163,7 +163,8 @@ private:
     double sphere_power_ = 0.0;
     bool samples_infinite_lights_ = false;
     double infinite_weight_ = 0.0;  // sum of the infinite lights' weights
-    bool chooses_per_point_ = false;
+    bool chooses_per_point_ = false;  // SphereImportance weighs per point
+    bool samples_per_point_ = false;  // Sample and Pdf with a normal choose per point
     bool escaped_is_constant_ = true;  // no map, no directional light with a disc
     std::vector<double> select_cdf_;   // over entries_, size entries_.size() + 1
     int environment_ = -1;             // into entries_
