@@ -55,8 +55,8 @@ bool ShadowRayBlocked(const FrameGeometry& geometry, const glm::dvec3& p, const 
 // probability emitter_probability, else the LightSet's choice; the pdf
 // includes the choice.
 std::optional<LightSample> SampleLight(const LightSet& lights, const EmissiveTriangles* emitters,
-                                       double emitter_probability, const glm::dvec3& p,
-                                       const glm::dvec3& n, double time,
+                                       const LightSet::Choice& choice, double emitter_probability,
+                                       const glm::dvec3& p, double time,
                                        const BounceDimensions& u) {
     // The choice is drawn only when there is one to make (see Li).
     double u_choice = lights.ChoosesALight() || emitters ? u.Get1D(kLightChoice) : 0.0;
@@ -72,7 +72,7 @@ std::optional<LightSample> SampleLight(const LightSet& lights, const EmissiveTri
     if (emitters)
         u_choice = std::min((u_choice - emitter_probability) / (1.0 - emitter_probability),
                             kOneMinusEpsilon);
-    std::optional<LightSample> ls = lights.Sample(p, n, u_choice, u_position);
+    std::optional<LightSample> ls = lights.Sample(choice, p, u_choice, u_position);
     // A delta light's pdf is its choice probability: scaled alike.
     if (ls) ls->pdf *= 1.0 - emitter_probability;
     return ls;
@@ -132,7 +132,8 @@ PathIntegrator::PathIntegrator(const FrameGeometry& geometry, const LightSet& li
       max_bounces_(max_bounces),
       emitters_(emitters && !emitters->empty() ? emitters : nullptr) {}
 
-double PathIntegrator::EmitterProbability(const glm::dvec3& p, const glm::dvec3& n) const {
+double PathIntegrator::EmitterProbability(const glm::dvec3& p, const glm::dvec3& n,
+                                          const LightSet::Choice& choice) const {
     if (!emitters_) return 0.0;
     if (lights_->empty()) return 1.0;
     // As LightSet shares between its kinds: the finite lights (spheres and
@@ -141,7 +142,7 @@ double PathIntegrator::EmitterProbability(const glm::dvec3& p, const glm::dvec3&
     // (too many lights) both are weighed by power.
     const bool per_point = lights_->ChoosesPerPoint() || lights_->SpherePower() == 0.0;
     const double triangles = per_point ? emitters_->Importance(p, n) : emitters_->TotalPower();
-    const double spheres = lights_->SphereImportance(p, n);
+    const double spheres = choice.sphere_importance;
     if (!(triangles + spheres > 0.0)) return 0.0;
     const double finite_share = lights_->SamplesInfiniteLights() ? 0.5 : 1.0;
     return finite_share * triangles / (triangles + spheres);
@@ -163,8 +164,12 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
     double bsdf_pdf = 0.0;         // solid-angle pdf of the last BSDF-sampled direction
     // Where the last bounce was and how its light sampling chose, for the MIS
     // weight of a light this ray reaches.
-    glm::dvec3 previous_point(0.0), previous_normal(0.0);
+    glm::dvec3 previous_point(0.0);
     double previous_emitter_probability = 0.0;
+    // Two choices, this vertex's and the previous one's, written alternately.
+    LightSet::Choice choices[2];
+    int next_choice = 0;
+    const LightSet::Choice* previous_choice = &choices[0];
     constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
     for (int depth = 0;; ++depth) {
@@ -182,7 +187,7 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
             if (depth > 0 && !specular_bounce)
                 weight = PowerHeuristic(
                     bsdf_pdf, (1.0 - previous_emitter_probability) *
-                                  lights_->Pdf(previous_point, previous_normal, ray.direction));
+                                  lights_->Pdf(*previous_choice, previous_point, ray.direction));
             result.radiance += beta * radiance * weight;
         };
 
@@ -233,10 +238,15 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         // The shading normal on wo's side: the hemisphere diffuse and metal
         // scatter into, where light sampling looks for lights.
         const glm::dvec3 normal = wo.z < 0.0 ? -hit->shading_normal : hit->shading_normal;
-        const double emitter_probability = EmitterProbability(p, normal);
+        LightSet::Choice& choice = choices[next_choice];
+        double emitter_probability = 0.0;
+        if (!bsdf.IsDelta()) {
+            lights_->Choose(p, normal, emitters_ != nullptr, &choice);
+            emitter_probability = EmitterProbability(p, normal, choice);
+        }
         if (!bsdf.IsDelta() && (!lights_->empty() || emitters_)) {
             const std::optional<LightSample> ls =
-                SampleLight(*lights_, emitters_, emitter_probability, p, normal, time, u);
+                SampleLight(*lights_, emitters_, choice, emitter_probability, p, time, u);
             if (ls && ls->pdf > 0.0 && !IsBlack(ls->radiance)) {
                 const glm::dvec3 wi = frame.ToLocal(ls->wi);
                 const glm::dvec3 f = bsdf.Evaluate(wo, wi) * std::abs(wi.z);
@@ -260,7 +270,8 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         specular_bounce = bs->is_delta;
         bsdf_pdf = bs->pdf;
         previous_point = p;
-        previous_normal = normal;
+        previous_choice = &choice;
+        next_choice ^= 1;
         previous_emitter_probability = emitter_probability;
         const glm::dvec3 wi_world = frame.FromLocal(bs->wi);
         ray = Ray{OffsetRayOrigin(p, ng, wi_world), wi_world};

@@ -93,7 +93,9 @@ private:
     // Probability that light sampling at p (normal n on wo's side) picks an
     // emissive triangle rather than the LightSet: 0 without emitters, 1
     // without other sampled lights.
-    double EmitterProbability(const glm::dvec3& p, const glm::dvec3& n) const;
+    // `choice` is the LightSet's at (p, n), with its sphere importance.
+    double EmitterProbability(const glm::dvec3& p, const glm::dvec3& n,
+                              const LightSet::Choice& choice) const;
 
     const EmissiveTriangles* emitters_;
 };

@@ -288,28 +288,38 @@ LightSet::LightSet(const std::vector<scene::Light>& lights) {
     samples_per_point_ = chooses_per_point_ && choosable_lights_ > 1;
 }
 
-double LightSet::SphereImportance(const glm::dvec3& p, const glm::dvec3& n) const {
-    if (!chooses_per_point_) return sphere_power_;
-    double sum = 0.0;
-    for (const Entry& e : entries_)
-        if (e.type == scene::Light::Type::Sphere)
-            sum += PointImportance(e.weight, e.position, e.radius, p, n);
-    return sum;
-}
-
-void LightSet::ChoiceAt(const glm::dvec3& p, const glm::dvec3& n, double* probabilities) const {
+void LightSet::Choose(const glm::dvec3& p, const glm::dvec3& n, bool with_importance,
+                      Choice* choice) const {
+    choice->per_point = samples_per_point_;
+    choice->sphere_importance = sphere_power_;
+    if (!chooses_per_point_ || !(samples_per_point_ || with_importance)) return;
     const size_t count = entries_.size();
-    if (!chooses_per_point_) {
-        for (size_t k = 0; k < count; ++k) probabilities[k] = entries_[k].select_pdf;
-        return;
-    }
+    double* probability = choice->probability;
     double finite = 0.0;
     for (size_t k = 0; k < count; ++k) {
         const Entry& e = entries_[k];
-        probabilities[k] = e.type == scene::Light::Type::Sphere
-                               ? PointImportance(e.weight, e.position, e.radius, p, n)
-                               : 0.0;
-        finite += probabilities[k];
+        probability[k] = e.type == scene::Light::Type::Sphere
+                             ? PointImportance(e.weight, e.position, e.radius, p, n)
+                             : 0.0;
+        finite += probability[k];
+    }
+    choice->sphere_importance = finite;
+    if (!samples_per_point_) return;
+    for (size_t k = 0; k < count; ++k) {
+        const Entry& e = entries_[k];
+        if (e.type != scene::Light::Type::Sphere) continue;
+        // As EntryPdf computes them, so the pdfs are the same to the bit.
+        const glm::dvec3 to_center = e.position - p;
+        const double dc2 = glm::dot(to_center, to_center);
+        const double r2 = e.radius * e.radius;
+        if (dc2 <= r2) {
+            choice->cone_one_minus_cos[k] = -1.0;
+            continue;
+        }
+        const double dc = std::sqrt(dc2);
+        const double sin2 = r2 / dc2;
+        choice->cone_axis[k] = to_center / dc;
+        choice->cone_one_minus_cos[k] = sin2 / (1.0 + std::sqrt(std::max(0.0, 1.0 - sin2)));
     }
     // As the constructor shares between the kinds, with the spheres' weight
     // taken at this point (all of it to the infinite lights when no sphere can
@@ -319,42 +329,48 @@ void LightSet::ChoiceAt(const glm::dvec3& p, const glm::dvec3& n, double* probab
     const double infinite_share = infinite ? 1.0 - finite_share : 0.0;
     for (size_t k = 0; k < count; ++k) {
         const Entry& e = entries_[k];
-        probabilities[k] = e.type == scene::Light::Type::Sphere
-                               ? (finite > 0.0 ? finite_share * probabilities[k] / finite : 0.0)
-                               : (infinite ? infinite_share * e.weight / infinite_weight_ : 0.0);
+        probability[k] = e.type == scene::Light::Type::Sphere
+                             ? (finite > 0.0 ? finite_share * probability[k] / finite : 0.0)
+                             : (infinite ? infinite_share * e.weight / infinite_weight_ : 0.0);
     }
 }
 
-double LightSet::MixturePdf(const double* probabilities, const glm::dvec3& p,
-                            const glm::dvec3& wi) const {
+double LightSet::MixturePdf(const Choice& choice, const glm::dvec3& p, const glm::dvec3& wi) const {
     double pdf = 0.0;
-    for (size_t k = 0; k < entries_.size(); ++k)
-        if (probabilities[k] > 0.0) pdf += probabilities[k] * EntryPdf(entries_[k], p, wi);
+    for (size_t k = 0; k < entries_.size(); ++k) {
+        const double probability = choice.probability[k];
+        if (!(probability > 0.0)) continue;
+        if (entries_[k].type != scene::Light::Type::Sphere) {
+            pdf += probability * EntryPdf(entries_[k], p, wi);
+            continue;
+        }
+        const double one_minus_cos = choice.cone_one_minus_cos[k];
+        if (one_minus_cos < 0.0)
+            pdf += probability * UniformSpherePdf();
+        else if (InCone(wi, choice.cone_axis[k], one_minus_cos))
+            pdf += probability * UniformConePdfOneMinusCos(one_minus_cos);
+    }
     return pdf;
 }
 
-double LightSet::Pdf(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& wi_in) const {
-    if (!samples_per_point_) return Pdf(p, wi_in);
-    double probabilities[kMaxLightsChosenPerPoint];
-    ChoiceAt(p, n, probabilities);
-    return MixturePdf(probabilities, p, glm::normalize(wi_in));
+double LightSet::Pdf(const Choice& choice, const glm::dvec3& p, const glm::dvec3& wi_in) const {
+    if (!choice.per_point) return Pdf(p, wi_in);
+    return MixturePdf(choice, p, glm::normalize(wi_in));
 }
 
-std::optional<LightSample> LightSet::Sample(const glm::dvec3& p, const glm::dvec3& n,
+std::optional<LightSample> LightSet::Sample(const Choice& choice, const glm::dvec3& p,
                                             double u_choice, glm::dvec2 u) const {
-    if (!samples_per_point_) return Sample(p, u_choice, u);
-    double probabilities[kMaxLightsChosenPerPoint];
-    ChoiceAt(p, n, probabilities);
+    if (!choice.per_point) return Sample(p, u_choice, u);
     int chosen = -1;
     double cumulative = 0.0;
     for (size_t k = 0; k < entries_.size(); ++k) {
-        if (!(probabilities[k] > 0.0)) continue;
+        if (!(choice.probability[k] > 0.0)) continue;
         chosen = static_cast<int>(k);  // the last one if u_choice rounds past the end
-        cumulative += probabilities[k];
+        cumulative += choice.probability[k];
         if (u_choice < cumulative) break;
     }
     if (chosen < 0) return std::nullopt;  // no light can reach this point
-    return SampleChosen(chosen, probabilities[chosen], probabilities, p, u);
+    return SampleChosen(chosen, choice.probability[chosen], &choice, p, u);
 }
 
 bool LightSet::empty() const {
@@ -433,11 +449,10 @@ std::optional<LightSample> LightSet::Sample(const glm::dvec3& p, double u_choice
     return SampleChosen(k, entries_[k].select_pdf, nullptr, p, u);
 }
 
-// Samples entry k, chosen with `probability`; the pdf is the mixture over
-// `probabilities` (nullptr: the static choice, Pdf(p, wi)).
-std::optional<LightSample> LightSet::SampleChosen(int k, double probability,
-                                                  const double* probabilities, const glm::dvec3& p,
-                                                  glm::dvec2 u) const {
+// Samples entry k, chosen with `probability`; the pdf is the mixture of
+// `choice` (nullptr: the static choice, Pdf(p, wi)).
+std::optional<LightSample> LightSet::SampleChosen(int k, double probability, const Choice* choice,
+                                                  const glm::dvec3& p, glm::dvec2 u) const {
     const Entry& e = entries_[k];
 
     glm::dvec3 wi;
@@ -486,7 +501,7 @@ std::optional<LightSample> LightSet::SampleChosen(int k, double probability,
     } else {
         s.radiance = Escaped(wi);
     }
-    s.pdf = probabilities ? MixturePdf(probabilities, p, wi) : Pdf(p, wi);
+    s.pdf = choice ? MixturePdf(*choice, p, wi) : Pdf(p, wi);
     if (!(s.pdf > 0.0) || (s.radiance.x <= 0.0 && s.radiance.y <= 0.0 && s.radiance.z <= 0.0))
         return std::nullopt;
     return s;

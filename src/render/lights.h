@@ -90,21 +90,34 @@ public:
     // for MIS when a BSDF-sampled ray reaches a light. 0 for delta lights.
     double Pdf(const glm::dvec3& p, const glm::dvec3& wi) const;
 
-    // The same with the choice made for the shading point: each sphere light
-    // weighted by PointImportance (power / distance^2, bounded by how high it
-    // can stand above the surface of normal n: 0 when wholly below), the
-    // infinite lights keeping their share as above. n is the normal on wo's
-    // side (the hemisphere the BSDF scatters into), or 0 for no surface. With
-    // more than kMaxLightsChosenPerPoint lights the choice is by power alone.
-    std::optional<LightSample> Sample(const glm::dvec3& p, const glm::dvec3& n, double u_choice,
-                                      glm::dvec2 u) const;
-    double Pdf(const glm::dvec3& p, const glm::dvec3& n, const glm::dvec3& wi) const;
-    // The sum of the sphere lights' PointImportance at (p, n) when the choice
-    // is per point, else SpherePower(): how the integrator weighs them against
-    // emissive triangles.
-    double SphereImportance(const glm::dvec3& p, const glm::dvec3& n) const;
-    bool ChoosesPerPoint() const { return chooses_per_point_; }
     static constexpr size_t kMaxLightsChosenPerPoint = 64;
+    // The choice made for one shading point: each sphere light weighted by
+    // PointImportance (power / distance^2, bounded by how high it can stand
+    // above the surface of normal n: 0 when wholly below), the infinite lights
+    // keeping their share as above. Computed once per path vertex and used both
+    // for its light sample and for the MIS weight of what its BSDF ray finds.
+    struct Choice {
+        bool per_point = false;          // else the power-only choice above
+        double sphere_importance = 0.0;  // sum of the spheres' weights at the point
+        double probability[kMaxLightsChosenPerPoint];
+        // Sphere k's cone seen from the point (one_minus_cos < 0: the point
+        // is inside), so the mixture pdf at this point costs one test per light.
+        glm::dvec3 cone_axis[kMaxLightsChosenPerPoint];
+        double cone_one_minus_cos[kMaxLightsChosenPerPoint];
+    };
+    // n is the normal on wo's side (the hemisphere the BSDF scatters into), or
+    // 0 for no surface. With more than kMaxLightsChosenPerPoint lights, or one
+    // light to choose, the choice is the power-only one; sphere_importance is
+    // computed only when `with_importance` (the integrator weighs spheres
+    // against emissive triangles with it), else SpherePower().
+    void Choose(const glm::dvec3& p, const glm::dvec3& n, bool with_importance,
+                Choice* choice) const;
+    std::optional<LightSample> Sample(const Choice& choice, const glm::dvec3& p, double u_choice,
+                                      glm::dvec2 u) const;
+    double Pdf(const Choice& choice, const glm::dvec3& p, const glm::dvec3& wi) const;
+    // Whether sphere_importance depends on the point (else it is SpherePower()).
+    bool ChoosesPerPoint() const { return chooses_per_point_; }
+
     // Sphere lights are not Embree geometry: rays test them here analytically.
     // Nearest hit with 0 < t < t_max along o + t d (d need not be unit; distance is that t).
     // A sphere emits the same radiance from both faces, so a ray starting inside
@@ -142,11 +155,9 @@ private:
     };
 
     double EntryPdf(const Entry& e, const glm::dvec3& p, const glm::dvec3& wi) const;
-    // Choice probabilities at (p, n) into probabilities[0, entries_.size()).
-    void ChoiceAt(const glm::dvec3& p, const glm::dvec3& n, double* probabilities) const;
-    std::optional<LightSample> SampleChosen(int k, double probability, const double* probabilities,
+    std::optional<LightSample> SampleChosen(int k, double probability, const Choice* choice,
                                             const glm::dvec3& p, glm::dvec2 u) const;
-    double MixturePdf(const double* probabilities, const glm::dvec3& p, const glm::dvec3& wi) const;
+    double MixturePdf(const Choice& choice, const glm::dvec3& p, const glm::dvec3& wi) const;
     glm::dvec3 EnvironmentRadiance(const glm::dvec3& d) const;
 
     // The sphere lights again, packed: every ray tests them (IntersectSpheres).
@@ -162,9 +173,9 @@ private:
     int choosable_lights_ = 0;  // entries with select_pdf > 0
     double sphere_power_ = 0.0;
     bool samples_infinite_lights_ = false;
-    double infinite_weight_ = 0.0;  // sum of the infinite lights' weights
-    bool chooses_per_point_ = false;  // SphereImportance weighs per point
-    bool samples_per_point_ = false;  // Sample and Pdf with a normal choose per point
+    double infinite_weight_ = 0.0;     // sum of the infinite lights' weights
+    bool chooses_per_point_ = false;   // SphereImportance weighs per point
+    bool samples_per_point_ = false;   // Sample and Pdf with a normal choose per point
     bool escaped_is_constant_ = true;  // no map, no directional light with a disc
     std::vector<double> select_cdf_;   // over entries_, size entries_.size() + 1
     int environment_ = -1;             // into entries_

@@ -176,11 +176,13 @@ Estimate IrradianceByMis(const LightSet& lights, const glm::dvec3& p, const glm:
     std::mt19937_64 rng(seed);
     const Frame frame = Frame::FromZ(n);
     double sum = 0.0, sum2 = 0.0;
+    LightSet::Choice choice;
+    lights.Choose(p, n, false, &choice);
     const auto sample = [&](double u_choice, glm::dvec2 u) {
-        return per_point ? lights.Sample(p, n, u_choice, u) : lights.Sample(p, u_choice, u);
+        return per_point ? lights.Sample(choice, p, u_choice, u) : lights.Sample(p, u_choice, u);
     };
     const auto pdf = [&](const glm::dvec3& wi) {
-        return per_point ? lights.Pdf(p, n, wi) : lights.Pdf(p, wi);
+        return per_point ? lights.Pdf(choice, p, wi) : lights.Pdf(p, wi);
     };
     for (int i = 0; i < count; ++i) {
         double v = 0.0;
@@ -246,9 +248,9 @@ TEST(PointImportance, PowerOverDistanceSquaredBoundedByTheHorizon) {
 }
 
 TEST(LightSet, ChoicePerPointIsUnbiasedAndFavoursTheLightsThatMatter) {
-    // A dim lamp close overhead, a bright one far off, one below the floor and
-    // a sky map: chosen for the point, the lamp below is never sampled (it
-    // cannot light the floor), and the near lamp gets most of the finite share.
+    // A dim lamp close overhead, a bright one far off and one below the
+    // floor: chosen for the point, the lamp below is never sampled (it cannot
+    // light the floor), and the near lamp gets most of the choice.
     const glm::dvec3 near_c(0.3, 1.0, 0.0), far_c(-20.0, 15.0, 4.0), below_c(0.0, -2.0, 0.0);
     const double r = 0.2;
     LightSet lights(
@@ -260,7 +262,16 @@ TEST(LightSet, ChoicePerPointIsUnbiasedAndFavoursTheLightsThatMatter) {
         analytic += SphereRadiance(power, r) * kPi * r * r / glm::dot(c - p, c - p) *
                     glm::dot(n, axis);  // caps wholly above the floor (see above)
     }
-    EXPECT_EQ(lights.Pdf(p, n, glm::normalize(below_c - p)), 0.0);
+    LightSet::Choice choice;
+    lights.Choose(p, n, true, &choice);
+    EXPECT_TRUE(choice.per_point);
+    EXPECT_EQ(choice.probability[2], 0.0);  // below the floor
+    EXPECT_EQ(lights.Pdf(choice, p, glm::normalize(below_c - p)), 0.0);
+    // The finite share (no infinite light here) split by importance at p.
+    const double near_importance = PointImportance(40.0, near_c, r, p, n);
+    const double far_importance = PointImportance(4000.0, far_c, r, p, n);
+    EXPECT_DOUBLE_EQ(choice.sphere_importance, near_importance + far_importance);
+    EXPECT_DOUBLE_EQ(choice.probability[0], near_importance / (near_importance + far_importance));
     EXPECT_GT(lights.Pdf(p, glm::normalize(below_c - p)), 0.0);  // the power-only choice
     const Estimate per_point = IrradianceByMis(lights, p, n, 200000, 21, true);
     const Estimate by_power = IrradianceByMis(lights, p, n, 200000, 21, false);
