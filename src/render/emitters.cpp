@@ -1,5 +1,6 @@
 #include "render/emitters.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -40,8 +41,9 @@ EmissiveTriangles::EmissiveTriangles(const scene::Scene& scene, const MaterialTa
     const int objects = static_cast<int>(scene.objects.size());
     emitter_of_primitive_.resize(static_cast<size_t>(objects));
     static_transforms_.resize(static_cast<size_t>(objects));
-    std::vector<double> weights;
-    glm::dvec3 lower(std::numeric_limits<double>::infinity()), upper(-lower);
+    group_of_object_.assign(static_cast<size_t>(objects), -1);
+    constexpr double kInfinity = std::numeric_limits<double>::infinity();
+    glm::dvec3 all_lower(kInfinity), all_upper(-kInfinity);
     for (int o = 0; o < objects; ++o) {
         const std::vector<anim::Transform>& steps = geometry.motions()[o].steps;
         if (steps.empty() || !MayEmit(scene, materials, o)) continue;  // not rendered, or dark
@@ -49,10 +51,14 @@ EmissiveTriangles::EmissiveTriangles(const scene::Scene& scene, const MaterialTa
         const scene::Mesh& mesh = scene.meshes[scene.objects[o].mesh];
         std::vector<int>& index = emitter_of_primitive_[o];
         index.assign(mesh.TriangleCount(), -1);
-        // Selection by power at the shutter's centre; the density uses the
+        // Choice by power at the shutter's centre; the density uses the
         // area at each ray's own time, so the choice only has to be positive.
         const glm::dmat4 centre =
             static_transforms_[o].value_or(geometry.InstanceTransform(o, 0.5));
+        Group group;
+        group.first = static_cast<int>(emitters_.size());
+        glm::dvec3 lower(kInfinity), upper(-kInfinity);
+        std::vector<double> weights;
         for (size_t t = 0; t < mesh.TriangleCount(); ++t) {
             const Bsdf& bsdf = materials.ForHit(o, static_cast<unsigned>(t));
             if (!Emits(bsdf)) continue;
@@ -71,20 +77,53 @@ EmissiveTriangles::EmissiveTriangles(const scene::Scene& scene, const MaterialTa
             index[t] = static_cast<int>(emitters_.size());
             emitters_.push_back({o, static_cast<unsigned>(t), bsdf.Emission(), weight});
             weights.push_back(weight);
-            total_weight_ += weight;
+            group.weight += weight;
         }
+        if (weights.empty()) continue;
+        group.count = static_cast<int>(weights.size());
+        group.centre = 0.5 * (lower + upper);
+        group.radius = 0.5 * glm::length(upper - lower);
+        group.triangles = PiecewiseConstant1D(weights);
+        group_of_object_[o] = static_cast<int>(groups_.size());
+        groups_.push_back(std::move(group));
+        total_weight_ += groups_.back().weight;
+        all_lower = glm::min(all_lower, lower);
+        all_upper = glm::max(all_upper, upper);
     }
     if (emitters_.empty()) return;
-    choice_ = PiecewiseConstant1D(weights);
+    std::vector<double> group_weights;
+    for (const Group& g : groups_) group_weights.push_back(g.weight);
+    group_by_power_ = PiecewiseConstant1D(group_weights);
     total_power_ = 2.0 * kPi * total_weight_;
-    bounds_centre_ = 0.5 * (lower + upper);
-    bounds_radius_ = 0.5 * glm::length(upper - lower);
+    bounds_centre_ = 0.5 * (all_lower + all_upper);
+    bounds_radius_ = 0.5 * glm::length(all_upper - all_lower);
+    by_power_.importance = total_power_;
 }
 
-double EmissiveTriangles::Importance(const glm::dvec3& p, const glm::dvec3& n) const {
-    // A flat lamp has a zero-radius box in one axis only; the sphere around
-    // the box still holds it, which is all the bound needs.
-    return PointImportance(total_power_, bounds_centre_, bounds_radius_, p, n);
+void EmissiveTriangles::Choose(const glm::dvec3& p, const glm::dvec3& n, Choice* choice) const {
+    choice->per_point = !groups_.empty() && groups_.size() <= kMaxObjectsChosenPerPoint;
+    if (!choice->per_point) {
+        // A flat lamp has a zero-radius box in one axis only; the sphere
+        // around the box still holds it, which is all the bound needs.
+        choice->importance =
+            groups_.empty() ? 0.0
+                            : PointImportance(total_power_, bounds_centre_, bounds_radius_, p, n);
+        return;
+    }
+    double sum = 0.0;
+    for (size_t g = 0; g < groups_.size(); ++g) {
+        const Group& group = groups_[g];
+        choice->probability[g] =
+            PointImportance(2.0 * kPi * group.weight, group.centre, group.radius, p, n);
+        sum += choice->probability[g];
+    }
+    choice->importance = sum;
+    for (size_t g = 0; g < groups_.size(); ++g)
+        choice->probability[g] = sum > 0.0 ? choice->probability[g] / sum : 0.0;
+}
+
+double EmissiveTriangles::GroupProbability(const Choice& choice, int group) const {
+    return choice.per_point ? choice.probability[group] : groups_[group].weight / total_weight_;
 }
 
 EmissiveTriangles::WorldTriangle EmissiveTriangles::Place(const Emitter& e, double time) const {
@@ -97,46 +136,75 @@ EmissiveTriangles::WorldTriangle EmissiveTriangles::Place(const Emitter& e, doub
             Apply(m, mesh.positions[mesh.indices[first + 2]])};
 }
 
-std::optional<EmitterSample> EmissiveTriangles::Sample(const glm::dvec3& p, double u_choice,
-                                                       glm::dvec2 u, double time) const {
+double EmissiveTriangles::PointPdf(const WorldTriangle& t, const glm::dvec3& p,
+                                   const glm::dvec3& point) {
+    const glm::dvec3 n = glm::cross(t.p1 - t.p0, t.p2 - t.p0);
+    const double twice_area = glm::length(n);
+    const glm::dvec3 to_point = point - p;
+    const double distance2 = glm::dot(to_point, to_point);
+    if (!(twice_area > 0.0) || !(distance2 > 0.0)) return 0.0;
+    const double cos_light = std::abs(glm::dot(n, to_point)) / (twice_area * std::sqrt(distance2));
+    if (!(cos_light > 0.0)) return 0.0;
+    // Area density 1/A to solid angle: times d^2 / cos at the light.
+    return distance2 / (0.5 * twice_area * cos_light);
+}
+
+std::optional<EmitterSample> EmissiveTriangles::Sample(const Choice& choice, const glm::dvec3& p,
+                                                       double u_choice, glm::dvec2 u,
+                                                       double time) const {
     if (emitters_.empty()) return std::nullopt;
-    int chosen = 0;
-    choice_.Sample(u_choice, nullptr, &chosen);
-    const Emitter& e = emitters_[chosen];
+    // The object, then (the same uniform value stretched over the object's
+    // part) one of its triangles.
+    int group = -1;
+    double before = 0.0, probability = 0.0;
+    if (choice.per_point) {
+        for (size_t g = 0; g < groups_.size(); ++g) {
+            if (!(choice.probability[g] > 0.0)) continue;
+            group = static_cast<int>(g);  // the last one if u_choice rounds past the end
+            probability = choice.probability[g];
+            if (u_choice < before + probability) break;
+            before += probability;
+        }
+        if (group < 0) return std::nullopt;  // no emitter can light this point
+    }
+    double u_triangle = 0.0;
+    if (choice.per_point) {
+        u_triangle = (u_choice - before) / probability;
+    } else {
+        // x = (cell + fraction) / cells: the fraction is u_choice stretched
+        // over the chosen cell.
+        const double x = group_by_power_.Sample(u_choice, nullptr, &group);
+        probability = groups_[group].weight / total_weight_;
+        u_triangle = x * static_cast<double>(groups_.size()) - group;
+    }
+    u_triangle = std::clamp(u_triangle, 0.0, kOneMinusEpsilon);
+    const Group& g = groups_[group];
+    int cell = 0;
+    g.triangles.Sample(u_triangle, nullptr, &cell);
+    const Emitter& e = emitters_[g.first + cell];
+
     const WorldTriangle t = Place(e, time);
     // Uniform by area: b0 = 1 - sqrt(u0), b1 = u1 sqrt(u0) (pbrt's mapping).
     const double su = std::sqrt(u.x);
     const double b0 = 1.0 - su, b1 = u.y * su;
     const glm::dvec3 point = b0 * t.p0 + b1 * t.p1 + (1.0 - b0 - b1) * t.p2;
-    const glm::dvec3 n = glm::cross(t.p1 - t.p0, t.p2 - t.p0);
-    const double twice_area = glm::length(n);
     const glm::dvec3 to_point = point - p;
-    const double distance2 = glm::dot(to_point, to_point);
-    if (!(twice_area > 0.0) || !(distance2 > 0.0)) return std::nullopt;
-    const double distance = std::sqrt(distance2);
-    const glm::dvec3 wi = to_point / distance;
-    const double cos_light = std::abs(glm::dot(n, wi)) / twice_area;
-    if (!(cos_light > 0.0)) return std::nullopt;
-    // Area density 1/A to solid angle: times d^2 / cos at the light.
-    const double pdf = (e.weight / total_weight_) * distance2 / (0.5 * twice_area * cos_light);
-    if (!std::isfinite(pdf)) return std::nullopt;
-    return EmitterSample{wi, distance, e.emission, pdf};
+    const double distance = glm::length(to_point);
+    if (!(distance > 0.0)) return std::nullopt;
+    const double pdf = probability * (e.weight / g.weight) * PointPdf(t, p, point);
+    if (!(pdf > 0.0) || !std::isfinite(pdf)) return std::nullopt;
+    return EmitterSample{to_point / distance, distance, e.emission, pdf};
 }
 
-double EmissiveTriangles::Pdf(const glm::dvec3& p, const SurfaceHit& hit, double time) const {
+double EmissiveTriangles::Pdf(const Choice& choice, const glm::dvec3& p, const SurfaceHit& hit,
+                              double time) const {
     if (hit.object < 0 || hit.object >= static_cast<int>(emitter_of_primitive_.size())) return 0.0;
     const std::vector<int>& index = emitter_of_primitive_[hit.object];
     if (hit.primitive >= index.size() || index[hit.primitive] < 0) return 0.0;
     const Emitter& e = emitters_[index[hit.primitive]];
-    const WorldTriangle t = Place(e, time);
-    const glm::dvec3 n = glm::cross(t.p1 - t.p0, t.p2 - t.p0);
-    const double twice_area = glm::length(n);
-    const glm::dvec3 to_hit = hit.position - p;
-    const double distance2 = glm::dot(to_hit, to_hit);
-    if (!(twice_area > 0.0) || !(distance2 > 0.0)) return 0.0;
-    const double cos_light = std::abs(glm::dot(n, to_hit)) / (twice_area * std::sqrt(distance2));
-    if (!(cos_light > 0.0)) return 0.0;
-    return (e.weight / total_weight_) * distance2 / (0.5 * twice_area * cos_light);
+    const int group = group_of_object_[hit.object];
+    return GroupProbability(choice, group) * (e.weight / groups_[group].weight) *
+           PointPdf(Place(e, time), p, hit.position);
 }
 
 }  // namespace smear::render

@@ -88,6 +88,20 @@ scene::Scene LampScene(double travel, int spp, glm::dvec3 shift = glm::dvec3(0.0
     return s;
 }
 
+// A second, static lamp ten times as bright and ten times as powerful at the
+// same height, centred 3 m along +x: by power it would get 10/11 of the
+// lamps' samples, though from the origin it gives less light than the first.
+constexpr double kSecondLampRadiance = 20.0, kSecondLampOffset = 3.0;
+void AddSecondLamp(scene::Scene& s, glm::dvec3 shift) {
+    scene::Material lamp;
+    lamp.name = "second lamp";
+    lamp.type = scene::Material::Type::Emissive;
+    lamp.emission = glm::dvec3(kSecondLampRadiance);
+    AddObject(s, "second lamp", AddSquareMesh(s, static_cast<float>(kLampHeight), kLampHalfSide),
+              AddMaterial(s, lamp),
+              TrackThrough({shift + glm::dvec3(kSecondLampOffset, 0, 0)}, {0.0}));
+}
+
 // View factor from a point to a parallel rectangle [0, a] x [0, b] at height
 // c whose corner is straight above it (the classic corner formula).
 double CornerViewFactor(double a, double b, double c) {
@@ -95,6 +109,12 @@ double CornerViewFactor(double a, double b, double c) {
     return (x / std::sqrt(1 + x * x) * std::atan(y / std::sqrt(1 + x * x)) +
             y / std::sqrt(1 + y * y) * std::atan(x / std::sqrt(1 + y * y))) /
            (2.0 * kPi);
+}
+
+// The lamp [x0, x1] x [-h, h] (0 < x0) seen from the origin.
+double OffsetLampViewFactor(double x0, double x1) {
+    const double h = kLampHalfSide;
+    return 2.0 * (CornerViewFactor(x1, h, kLampHeight) - CornerViewFactor(x0, h, kLampHeight));
 }
 
 // The lamp centred at x = offset (|offset| < half side), seen from the origin.
@@ -205,6 +225,7 @@ TEST(EmitterLighting, FloorUnderTheLampMatchesTheViewFactor) {
         double sky;     // constant environment radiance (0: none)
         bool sphere_light;
         glm::dvec3 shift{0.0};  // of the whole scene
+        bool second_lamp = false;
     };
     const Case cases[] = {
         {"static lamp", 0.0, 0.0, false},
@@ -217,11 +238,20 @@ TEST(EmitterLighting, FloorUnderTheLampMatchesTheViewFactor) {
         // aimed from the floor point, it used to end inside the lamp.
         {"static lamp 80 m from the origin", 0.0, 0.0, false, {80.0, 0.0, -30.0}},
         {"moving lamp 80 m from the origin", 0.3, 0.4, true, {80.0, 0.0, -30.0}},
+        {"two lamps", 0.0, 0.0, false, {0.0, 0.0, 0.0}, true},
+        {"two lamps, sky and a sphere light", 0.3, 0.4, true, {0.0, 0.0, 0.0}, true},
     };
     constexpr double kSphereRadius = 0.1, kSpherePower = 50.0;
     const glm::dvec3 sphere_position(2.0, 1.5, 0.0);  // 2.5 m away, cos 0.6 to the floor
     for (const Case& c : cases) {
         scene::Scene s = LampScene(c.travel, 64, c.shift);
+        double second_lamp = 0.0;  // its radiance x view factor
+        if (c.second_lamp) {
+            AddSecondLamp(s, c.shift);
+            second_lamp =
+                kSecondLampRadiance * OffsetLampViewFactor(kSecondLampOffset - kLampHalfSide,
+                                                           kSecondLampOffset + kLampHalfSide);
+        }
         if (c.sky > 0.0) {
             scene::Light sky;
             sky.type = scene::Light::Type::Environment;
@@ -246,7 +276,10 @@ TEST(EmitterLighting, FloorUnderTheLampMatchesTheViewFactor) {
         }
         const double f = c.travel > 0.0 ? MeanLampViewFactor(c.travel) : LampViewFactor(0.0);
         const double expected =
-            kAlbedo * (kLampRadiance * f + c.sky * (1.0 - f) + sphere_irradiance / kPi);
+            kAlbedo *
+            (kLampRadiance * f + second_lamp +
+             c.sky * (1.0 - f - (second_lamp > 0.0 ? second_lamp / kSecondLampRadiance : 0.0)) +
+             sphere_irradiance / kPi);
 
         const Renderer renderer(s);
         RenderOptions options;
@@ -267,13 +300,15 @@ TEST(EmitterLighting, FloorUnderTheLampMatchesTheViewFactor) {
         // the +-1.5 cm the pixels see (second order in 0.015 / 1) and float storage.
         const double tolerance = 5.0 * std::sqrt(variance_of_sum) / pixels + 2e-4 * expected;
         EXPECT_NEAR(mean, expected, tolerance) << c.name;
-        // The lamp is light-sampled: BSDF rays alone (cosine-weighted, hitting
-        // it with probability F = 0.24) would leave each 64-sample pixel a
-        // relative error of sqrt((1 - F) / (64 F)) = 0.22 from the lamp alone;
-        // measured with light sampling, 0.025-0.034. With the sphere light,
-        // a choice by power alone would give the lamp a fifth of the samples
-        // (0.15 and 0.08 measured); by importance at the point it gets most.
-        EXPECT_LT(worst_relative_error, 0.06) << c.name;
+        // The lamps are light-sampled and chosen well: BSDF rays alone
+        // (cosine-weighted, hitting the first lamp with probability F = 0.24)
+        // would leave each 64-sample pixel a relative error of
+        // sqrt((1 - F) / (64 F)) = 0.22 from that lamp alone; measured with
+        // light sampling, 0.025-0.034 with one lamp, 0.064 with two. Chosen by
+        // power alone, the lamp with the sphere light measured 0.15 and the
+        // two lamps 0.19 (the far one, ten times as powerful, took 10/11 of
+        // the samples); by importance at the point each gets what it gives.
+        EXPECT_LT(worst_relative_error, 0.08) << c.name;
     }
 }
 

@@ -55,8 +55,9 @@ bool ShadowRayBlocked(const FrameGeometry& geometry, const glm::dvec3& p, const 
 // probability emitter_probability, else the LightSet's choice; the pdf
 // includes the choice.
 std::optional<LightSample> SampleLight(const LightSet& lights, const EmissiveTriangles* emitters,
-                                       const LightSet::Choice& choice, double emitter_probability,
-                                       const glm::dvec3& p, double time,
+                                       const LightSet::Choice& choice,
+                                       const EmissiveTriangles::Choice& emitter_choice,
+                                       double emitter_probability, const glm::dvec3& p, double time,
                                        const BounceDimensions& u) {
     // The choice is drawn only when there is one to make (see Li).
     double u_choice = lights.ChoosesALight() || emitters ? u.Get1D(kLightChoice) : 0.0;
@@ -64,7 +65,8 @@ std::optional<LightSample> SampleLight(const LightSet& lights, const EmissiveTri
     if (emitters && u_choice < emitter_probability) {
         // The same uniform value, stretched over the part that chose a triangle.
         u_choice = std::min(u_choice / emitter_probability, kOneMinusEpsilon);
-        const std::optional<EmitterSample> es = emitters->Sample(p, u_choice, u_position, time);
+        const std::optional<EmitterSample> es =
+            emitters->Sample(emitter_choice, p, u_choice, u_position, time);
         if (!es) return std::nullopt;
         return LightSample{es->wi, es->distance, es->radiance, emitter_probability * es->pdf,
                            false};
@@ -132,8 +134,8 @@ PathIntegrator::PathIntegrator(const FrameGeometry& geometry, const LightSet& li
       max_bounces_(max_bounces),
       emitters_(emitters && !emitters->empty() ? emitters : nullptr) {}
 
-double PathIntegrator::EmitterProbability(const glm::dvec3& p, const glm::dvec3& n,
-                                          const LightSet::Choice& choice) const {
+double PathIntegrator::EmitterProbability(const LightSet::Choice& choice,
+                                          const EmissiveTriangles::Choice& emitter_choice) const {
     if (!emitters_) return 0.0;
     if (lights_->empty()) return 1.0;
     // As LightSet shares between its kinds: the finite lights (spheres and
@@ -141,7 +143,7 @@ double PathIntegrator::EmitterProbability(const glm::dvec3& p, const glm::dvec3&
     // when an infinite light is sampled too. Without per-point importance
     // (too many lights) both are weighed by power.
     const bool per_point = lights_->ChoosesPerPoint() || lights_->SpherePower() == 0.0;
-    const double triangles = per_point ? emitters_->Importance(p, n) : emitters_->TotalPower();
+    const double triangles = per_point ? emitter_choice.importance : emitters_->TotalPower();
     const double spheres = choice.sphere_importance;
     if (!(triangles + spheres > 0.0)) return 0.0;
     const double finite_share = lights_->SamplesInfiniteLights() ? 0.5 : 1.0;
@@ -168,8 +170,10 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
     double previous_emitter_probability = 0.0;
     // Two choices, this vertex's and the previous one's, written alternately.
     LightSet::Choice choices[2];
+    EmissiveTriangles::Choice emitter_choices[2];
     int next_choice = 0;
     const LightSet::Choice* previous_choice = &choices[0];
+    const EmissiveTriangles::Choice* previous_emitter_choice = &emitter_choices[0];
     constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
     for (int depth = 0;; ++depth) {
@@ -212,7 +216,8 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
             double weight = 1.0;
             if (depth > 0 && !specular_bounce && emitters_)
                 weight = PowerHeuristic(bsdf_pdf, previous_emitter_probability *
-                                                      emitters_->Pdf(previous_point, *hit, time));
+                                                      emitters_->Pdf(*previous_emitter_choice,
+                                                                     previous_point, *hit, time));
             result.radiance += beta * emitted * weight;
         }
 
@@ -239,14 +244,16 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         // scatter into, where light sampling looks for lights.
         const glm::dvec3 normal = wo.z < 0.0 ? -hit->shading_normal : hit->shading_normal;
         LightSet::Choice& choice = choices[next_choice];
+        EmissiveTriangles::Choice& emitter_choice = emitter_choices[next_choice];
         double emitter_probability = 0.0;
         if (!bsdf.IsDelta()) {
             lights_->Choose(p, normal, emitters_ != nullptr, &choice);
-            emitter_probability = EmitterProbability(p, normal, choice);
+            if (emitters_) emitters_->Choose(p, normal, &emitter_choice);
+            emitter_probability = EmitterProbability(choice, emitter_choice);
         }
         if (!bsdf.IsDelta() && (!lights_->empty() || emitters_)) {
-            const std::optional<LightSample> ls =
-                SampleLight(*lights_, emitters_, choice, emitter_probability, p, time, u);
+            const std::optional<LightSample> ls = SampleLight(
+                *lights_, emitters_, choice, emitter_choice, emitter_probability, p, time, u);
             if (ls && ls->pdf > 0.0 && !IsBlack(ls->radiance)) {
                 const glm::dvec3 wi = frame.ToLocal(ls->wi);
                 const glm::dvec3 f = bsdf.Evaluate(wo, wi) * std::abs(wi.z);
@@ -271,6 +278,7 @@ PathSample PathIntegrator::Li(const Ray& camera_ray, double time,
         bsdf_pdf = bs->pdf;
         previous_point = p;
         previous_choice = &choice;
+        previous_emitter_choice = &emitter_choice;
         next_choice ^= 1;
         previous_emitter_probability = emitter_probability;
         const glm::dvec3 wi_world = frame.FromLocal(bs->wi);

@@ -90,12 +90,12 @@ private:
     const LightSet* lights_;
     const MaterialTable* materials_;
     int max_bounces_;
-    // Probability that light sampling at p (normal n on wo's side) picks an
-    // emissive triangle rather than the LightSet: 0 without emitters, 1
-    // without other sampled lights.
-    // `choice` is the LightSet's at (p, n), with its sphere importance.
-    double EmitterProbability(const glm::dvec3& p, const glm::dvec3& n,
-                              const LightSet::Choice& choice) const;
+    // Probability that light sampling at a point picks an emissive triangle
+    // rather than the LightSet, from the two's choices there (the LightSet's
+    // with its sphere importance): 0 without emitters, 1 without other
+    // sampled lights.
+    double EmitterProbability(const LightSet::Choice& choice,
+                              const EmissiveTriangles::Choice& emitter_choice) const;
 
     const EmissiveTriangles* emitters_;
 };
