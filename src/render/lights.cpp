@@ -60,7 +60,12 @@ std::optional<double> IntersectSphere(const glm::dvec3& o, const glm::dvec3& d, 
     // From outside, heading away from the centre (or past it): both roots are
     // behind the origin. Decided before the division and square root, as it
     // is for about half of all rays.
-    if (b >= 0.0 && glm::dot(f, f) > r * r) return std::nullopt;
+    const double ff = glm::dot(f, f), r2 = r * r;
+    if (b >= 0.0 && ff > r2) return std::nullopt;
+    // Clear misses without the division below: computed directly, b^2 -
+    // a (|f|^2 - r^2) loses ~1e-16 a |f|^2 to cancellation, so below
+    // -1e-12 a |f|^2 it is certainly negative. Every ray tests every sphere.
+    if (b * b - a * (ff - r2) < -1e-12 * a * ff) return std::nullopt;
     glm::dvec3 perpendicular = f - (b / a) * d;
     double disc = a * (r * r - glm::dot(perpendicular, perpendicular));  // = b^2 - a c
     if (disc < 0.0) return std::nullopt;
@@ -80,23 +85,40 @@ double Luminance(const glm::dvec3& rgb) {
     return 0.2126 * rgb.x + 0.7152 * rgb.y + 0.0722 * rgb.z;
 }
 
-double PointImportance(double power, const glm::dvec3& centre, double radius, const glm::dvec3& p,
-                       const glm::dvec3& n) {
+namespace {
+// A sphere light as seen from p: PointImportance, and the cone light sampling
+// uses (one_minus_cos < 0 when p is inside), computed once for both.
+struct SphereView {
+    double importance;
+    glm::dvec3 axis;
+    double one_minus_cos;
+};
+inline SphereView ViewSphere(double power, const glm::dvec3& centre, double radius,
+                             const glm::dvec3& p, const glm::dvec3& n) {
     const glm::dvec3 to_centre = centre - p;
     const double d2 = glm::dot(to_centre, to_centre);
     const double r2 = radius * radius;
-    if (d2 <= r2) return power / r2;
-    if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) return power / d2;
-    // The angle a between the axis and n, less the cone's half angle t:
-    // cos(a - t) when the cone does not reach the normal, else 1.
+    if (d2 <= r2) return {power / r2, glm::dvec3(0.0), -1.0};
     const double d = std::sqrt(d2);
-    const double cos_a = glm::dot(to_centre, n) / d;
     const double sin_t2 = r2 / d2;
     const double cos_t = std::sqrt(std::max(0.0, 1.0 - sin_t2));
-    if (cos_a >= cos_t) return power / d2;
+    // As EntryPdf computes them, so the pdfs are the same to the bit.
+    SphereView view{power / d2, to_centre / d, sin_t2 / (1.0 + cos_t)};
+    if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) return view;
+    // The angle a between the axis and n, less the cone's half angle t:
+    // cos(a - t) when the cone does not reach the normal, else 1.
+    const double cos_a = glm::dot(to_centre, n) / d;
+    if (cos_a >= cos_t) return view;
     const double sin_a = std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
     const double bound = cos_a * cos_t + sin_a * std::sqrt(sin_t2);
-    return bound > 0.0 ? power / d2 * bound : 0.0;
+    view.importance = bound > 0.0 ? view.importance * bound : 0.0;
+    return view;
+}
+}  // namespace
+
+double PointImportance(double power, const glm::dvec3& centre, double radius, const glm::dvec3& p,
+                       const glm::dvec3& n) {
+    return ViewSphere(power, centre, radius, p, n).importance;
 }
 
 glm::dvec3 EquirectDirection(glm::dvec2 uv) {
@@ -298,40 +320,30 @@ void LightSet::Choose(const glm::dvec3& p, const glm::dvec3& n, bool with_import
     double finite = 0.0;
     for (size_t k = 0; k < count; ++k) {
         const Entry& e = entries_[k];
-        probability[k] = e.type == scene::Light::Type::Sphere
-                             ? PointImportance(e.weight, e.position, e.radius, p, n)
-                             : 0.0;
-        finite += probability[k];
+        if (e.type != scene::Light::Type::Sphere) {
+            probability[k] = 0.0;
+            continue;
+        }
+        const SphereView view = ViewSphere(e.weight, e.position, e.radius, p, n);
+        probability[k] = view.importance;
+        choice->cone_axis[k] = view.axis;
+        choice->cone_one_minus_cos[k] = view.one_minus_cos;
+        finite += view.importance;
     }
     choice->sphere_importance = finite;
     if (!samples_per_point_) return;
-    for (size_t k = 0; k < count; ++k) {
-        const Entry& e = entries_[k];
-        if (e.type != scene::Light::Type::Sphere) continue;
-        // As EntryPdf computes them, so the pdfs are the same to the bit.
-        const glm::dvec3 to_center = e.position - p;
-        const double dc2 = glm::dot(to_center, to_center);
-        const double r2 = e.radius * e.radius;
-        if (dc2 <= r2) {
-            choice->cone_one_minus_cos[k] = -1.0;
-            continue;
-        }
-        const double dc = std::sqrt(dc2);
-        const double sin2 = r2 / dc2;
-        choice->cone_axis[k] = to_center / dc;
-        choice->cone_one_minus_cos[k] = sin2 / (1.0 + std::sqrt(std::max(0.0, 1.0 - sin2)));
-    }
     // As the constructor shares between the kinds, with the spheres' weight
     // taken at this point (all of it to the infinite lights when no sphere can
     // light it).
     const bool infinite = infinite_weight_ > 0.0;
     const double finite_share = finite > 0.0 ? (infinite ? 0.5 : 1.0) : 0.0;
     const double infinite_share = infinite ? 1.0 - finite_share : 0.0;
+    const double finite_scale = finite > 0.0 ? finite_share / finite : 0.0;
+    const double infinite_scale = infinite ? infinite_share / infinite_weight_ : 0.0;
     for (size_t k = 0; k < count; ++k) {
         const Entry& e = entries_[k];
-        probability[k] = e.type == scene::Light::Type::Sphere
-                             ? (finite > 0.0 ? finite_share * probability[k] / finite : 0.0)
-                             : (infinite ? infinite_share * e.weight / infinite_weight_ : 0.0);
+        probability[k] = e.type == scene::Light::Type::Sphere ? finite_scale * probability[k]
+                                                              : infinite_scale * e.weight;
     }
 }
 
@@ -458,6 +470,14 @@ std::optional<LightSample> LightSet::SampleChosen(int k, double probability, con
     glm::dvec3 wi;
     switch (e.type) {
         case scene::Light::Type::Sphere: {
+            if (choice) {  // the cone is already known
+                const double one_minus_cos = choice->cone_one_minus_cos[k];
+                wi = one_minus_cos < 0.0
+                         ? SampleUniformSphere(u)
+                         : Frame::FromZ(choice->cone_axis[k])
+                               .FromLocal(SampleUniformConeOneMinusCos(u, one_minus_cos));
+                break;
+            }
             const glm::dvec3 to_center = e.position - p;
             const double dc2 = glm::dot(to_center, to_center);
             const double r2 = e.radius * e.radius;
