@@ -99,18 +99,21 @@ inline SphereView ViewSphere(double power, const glm::dvec3& centre, double radi
     const double d2 = glm::dot(to_centre, to_centre);
     const double r2 = radius * radius;
     if (d2 <= r2) return {power / r2, glm::dvec3(0.0), -1.0};
-    const double d = std::sqrt(d2);
-    const double sin_t2 = r2 / d2;
+    // One square root and one division for the distance: every vertex views
+    // every light. (Sample and Pdf with a Choice both use this cone, so it
+    // need not round as EntryPdf's does.)
+    const double inverse_d = 1.0 / std::sqrt(d2);
+    const double sin_t = std::min(1.0, radius * inverse_d);
+    const double sin_t2 = sin_t * sin_t;
     const double cos_t = std::sqrt(std::max(0.0, 1.0 - sin_t2));
-    // As EntryPdf computes them, so the pdfs are the same to the bit.
-    SphereView view{power / d2, to_centre / d, sin_t2 / (1.0 + cos_t)};
+    SphereView view{power * inverse_d * inverse_d, to_centre * inverse_d, sin_t2 / (1.0 + cos_t)};
     if (n.x == 0.0 && n.y == 0.0 && n.z == 0.0) return view;
     // The angle a between the axis and n, less the cone's half angle t:
     // cos(a - t) when the cone does not reach the normal, else 1.
-    const double cos_a = glm::dot(to_centre, n) / d;
+    const double cos_a = glm::dot(to_centre, n) * inverse_d;
     if (cos_a >= cos_t) return view;
     const double sin_a = std::sqrt(std::max(0.0, 1.0 - cos_a * cos_a));
-    const double bound = cos_a * cos_t + sin_a * std::sqrt(sin_t2);
+    const double bound = cos_a * cos_t + sin_a * sin_t;
     view.importance = bound > 0.0 ? view.importance * bound : 0.0;
     return view;
 }
