@@ -25,6 +25,13 @@
 // not comparable without the scene's size, so when both kinds exist each kind
 // gets half of the probability, shared within the kind by the estimates above.
 // Lights whose estimate is 0 are never chosen (they emit nothing).
+//
+// The integrator chooses per shading point instead (Choose(): the sphere
+// lights' share split by PointImportance there, power / distance^2 bounded by
+// the surface's horizon), when there are up to kMaxLightsChosenPerPoint
+// lights and more than one to choose; the mixture above is then taken with
+// those probabilities, for the sample and for the MIS weight alike. Past that
+// many lights a light BVH (pbrt-v4's BVHLightSampler) would be the next step.
 
 #include <glm/glm.hpp>
 #include <optional>
