@@ -58,6 +58,16 @@ void AddObject(scene::Scene& s, const std::string& name, int mesh, int material,
 
 constexpr double kLampHeight = 1.0, kLampHalfSide = 0.5, kLampRadiance = 2.0, kAlbedo = 0.5;
 
+// An emissive square of side 1 at kLampHeight, centred on its track.
+void AddLamp(scene::Scene& s, const std::string& name, double radiance, anim::Track track) {
+    scene::Material lamp;
+    lamp.name = name;
+    lamp.type = scene::Material::Type::Emissive;
+    lamp.emission = glm::dvec3(radiance);
+    AddObject(s, name, AddSquareMesh(s, static_cast<float>(kLampHeight), kLampHalfSide),
+              AddMaterial(s, lamp), std::move(track));
+}
+
 // A diffuse floor at y = 0 and a square emissive lamp of side 1 at height 1
 // above the origin, moving from x = -travel to x = +travel over the frame's
 // one-second shutter; the camera, below the lamp, sees only the floor around
@@ -77,14 +87,9 @@ scene::Scene LampScene(double travel, int spp, glm::dvec3 shift = glm::dvec3(0.0
     floor.color = glm::dvec3(kAlbedo);
     AddObject(s, "floor", AddSquareMesh(s, 0.0f, 50.0f), AddMaterial(s, floor),
               TrackThrough({shift}, {0.0}));
-    scene::Material lamp;
-    lamp.name = "lamp";
-    lamp.type = scene::Material::Type::Emissive;
-    lamp.emission = glm::dvec3(kLampRadiance);
-    AddObject(s, "lamp", AddSquareMesh(s, static_cast<float>(kLampHeight), kLampHalfSide),
-              AddMaterial(s, lamp),
-              TrackThrough({shift + glm::dvec3(-travel, 0, 0), shift + glm::dvec3(travel, 0, 0)},
-                           {-0.5, 0.5}));
+    AddLamp(s, "lamp", kLampRadiance,
+            TrackThrough({shift + glm::dvec3(-travel, 0, 0), shift + glm::dvec3(travel, 0, 0)},
+                         {-0.5, 0.5}));
     return s;
 }
 
@@ -93,13 +98,8 @@ scene::Scene LampScene(double travel, int spp, glm::dvec3 shift = glm::dvec3(0.0
 // lamps' samples, though from the origin it gives less light than the first.
 constexpr double kSecondLampRadiance = 20.0, kSecondLampOffset = 3.0;
 void AddSecondLamp(scene::Scene& s, glm::dvec3 shift) {
-    scene::Material lamp;
-    lamp.name = "second lamp";
-    lamp.type = scene::Material::Type::Emissive;
-    lamp.emission = glm::dvec3(kSecondLampRadiance);
-    AddObject(s, "second lamp", AddSquareMesh(s, static_cast<float>(kLampHeight), kLampHalfSide),
-              AddMaterial(s, lamp),
-              TrackThrough({shift + glm::dvec3(kSecondLampOffset, 0, 0)}, {0.0}));
+    AddLamp(s, "second lamp", kSecondLampRadiance,
+            TrackThrough({shift + glm::dvec3(kSecondLampOffset, 0, 0)}, {0.0}));
 }
 
 // View factor from a point to a parallel rectangle [0, a] x [0, b] at height
