@@ -54,7 +54,7 @@ EmissiveTriangles::EmissiveTriangles(const scene::Scene& scene, const MaterialTa
         // Choice by power at the shutter's centre; the density uses the
         // area at each ray's own time, so the choice only has to be positive.
         const glm::dmat4 centre =
-            static_transforms_[o].value_or(geometry.InstanceTransform(o, 0.5));
+            static_transforms_[o] ? *static_transforms_[o] : geometry.InstanceTransform(o, 0.5);
         Group group;
         group.first = static_cast<int>(emitters_.size());
         glm::dvec3 lower(kInfinity), upper(-kInfinity);
@@ -76,6 +76,9 @@ EmissiveTriangles::EmissiveTriangles(const scene::Scene& scene, const MaterialTa
             }
             index[t] = static_cast<int>(emitters_.size());
             emitters_.push_back({o, static_cast<unsigned>(t), bsdf.Emission(), weight});
+            // A static lamp's triangle is where it is at any time.
+            static_world_.push_back(static_transforms_[o] ? WorldTriangle{a, b, c}
+                                                          : WorldTriangle{});
             weights.push_back(weight);
             group.weight += weight;
         }
@@ -127,8 +130,8 @@ double EmissiveTriangles::GroupProbability(const Choice& choice, int group) cons
 }
 
 EmissiveTriangles::WorldTriangle EmissiveTriangles::Place(const Emitter& e, double time) const {
-    const glm::dmat4 m =
-        static_transforms_[e.object].value_or(geometry_->InstanceTransform(e.object, time));
+    if (static_transforms_[e.object]) return static_world_[&e - emitters_.data()];
+    const glm::dmat4 m = geometry_->InstanceTransform(e.object, time);
     const scene::Mesh& mesh = scene_->meshes[scene_->objects[e.object].mesh];
     const size_t first = 3 * static_cast<size_t>(e.primitive);
     return {Apply(m, mesh.positions[mesh.indices[first]]),

@@ -99,6 +99,7 @@ private:
     const scene::Scene* scene_;
     const FrameGeometry* geometry_;
     std::vector<Emitter> emitters_;
+    std::vector<WorldTriangle> static_world_;  // by emitter: world vertices if its object is static
     std::vector<Group> groups_;
     std::vector<int> group_of_object_;  // -1: no emitters
     PiecewiseConstant1D group_by_power_;
