@@ -286,7 +286,6 @@ LightSet::LightSet(const std::vector<scene::Light>& lights) {
     for (size_t k = 0; k < entries_.size(); ++k)
         (finite_kind[k] ? finite_total : infinite_total) += weights[k];
     sphere_power_ = finite_total;
-    samples_infinite_lights_ = infinite_total > 0.0;
     const double finite_share = finite_total > 0.0 ? (infinite_total > 0.0 ? 0.5 : 1.0) : 0.0;
     const double infinite_share = infinite_total > 0.0 ? 1.0 - finite_share : 0.0;
     select_cdf_.assign(entries_.size() + 1, 0.0);

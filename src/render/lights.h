@@ -89,7 +89,7 @@ public:
     // the sphere lights' selection estimate (sum of power x luminance, W) and
     // whether an environment map or directional light is light-sampled.
     double SpherePower() const { return sphere_power_; }
-    bool SamplesInfiniteLights() const { return samples_infinite_lights_; }
+    bool SamplesInfiniteLights() const { return infinite_weight_ > 0.0; }
     // Chooses a light (probability proportional to an estimate of its power) and samples it.
     // nullopt when the set is empty or nothing arrives along the sampled direction.
     std::optional<LightSample> Sample(const glm::dvec3& p, double u_choice, glm::dvec2 u) const;
@@ -179,10 +179,9 @@ private:
     std::vector<Sphere> spheres_;
     int choosable_lights_ = 0;  // entries with select_pdf > 0
     double sphere_power_ = 0.0;
-    bool samples_infinite_lights_ = false;
     double infinite_weight_ = 0.0;     // sum of the infinite lights' weights
-    bool chooses_per_point_ = false;   // SphereImportance weighs per point
-    bool samples_per_point_ = false;   // Sample and Pdf with a normal choose per point
+    bool chooses_per_point_ = false;   // Choose() weighs the spheres per point
+    bool samples_per_point_ = false;   // Sample and Pdf with a Choice choose per point
     bool escaped_is_constant_ = true;  // no map, no directional light with a disc
     std::vector<double> select_cdf_;   // over entries_, size entries_.size() + 1
     int environment_ = -1;             // into entries_
