@@ -129,9 +129,10 @@ def dart():
     write("dart.obj", lines)
 
 
-def bench_rock():
-    # Icosahedron, each triangle split into four 6 times, vertices pushed onto
-    # a bumpy sphere. Flat shaded: no normals, to keep the file small.
+def icosphere(subdivisions):
+    """Vertices on the unit sphere and faces of an icosahedron whose triangles
+    are each split into four `subdivisions` times (also used by
+    bench/cycles_race/meshes/generate_meshes.py)."""
     t = (1 + math.sqrt(5)) / 2
     verts = [(-1, t, 0), (1, t, 0), (-1, -t, 0), (1, -t, 0), (0, -1, t), (0, 1, t),
              (0, -1, -t), (0, 1, -t), (t, 0, -1), (t, 0, 1), (-t, 0, -1), (-t, 0, 1)]
@@ -139,7 +140,7 @@ def bench_rock():
     faces = [(0, 11, 5), (0, 5, 1), (0, 1, 7), (0, 7, 10), (0, 10, 11), (1, 5, 9), (5, 11, 4),
              (11, 10, 2), (10, 7, 6), (7, 1, 8), (3, 9, 4), (3, 4, 2), (3, 2, 6), (3, 6, 8),
              (3, 8, 9), (4, 9, 5), (2, 4, 11), (6, 2, 10), (8, 6, 7), (9, 8, 1)]
-    for _ in range(6):
+    for _ in range(subdivisions):
         midpoints = {}
 
         def midpoint(a, b):
@@ -156,6 +157,13 @@ def bench_rock():
             ab, bc, ca = midpoint(a, b), midpoint(b, c), midpoint(c, a)
             split += [(a, ab, ca), (b, bc, ab), (c, ca, bc), (ab, bc, ca)]
         faces = split
+    return verts, faces
+
+
+def bench_rock():
+    # Icosahedron, each triangle split into four 6 times, vertices pushed onto
+    # a bumpy sphere. Flat shaded: no normals, to keep the file small.
+    verts, faces = icosphere(6)
 
     def radius(x, y, z):
         return 0.5 * (1 + 0.08 * math.sin(5 * x + 1) * math.sin(4 * y + 2) * math.sin(6 * z)
