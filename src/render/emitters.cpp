@@ -83,7 +83,6 @@ EmissiveTriangles::EmissiveTriangles(const scene::Scene& scene, const MaterialTa
             group.weight += weight;
         }
         if (weights.empty()) continue;
-        group.count = static_cast<int>(weights.size());
         group.centre = 0.5 * (lower + upper);
         group.radius = 0.5 * glm::length(upper - lower);
         group.triangles = PiecewiseConstant1D(weights);
@@ -159,8 +158,9 @@ std::optional<EmitterSample> EmissiveTriangles::Sample(const Choice& choice, con
     // The object, then (the same uniform value stretched over the object's
     // part) one of its triangles.
     int group = -1;
-    double before = 0.0, probability = 0.0;
+    double probability = 0.0, u_triangle = 0.0;
     if (choice.per_point) {
+        double before = 0.0;
         for (size_t g = 0; g < groups_.size(); ++g) {
             if (!(choice.probability[g] > 0.0)) continue;
             group = static_cast<int>(g);  // the last one if u_choice rounds past the end
@@ -169,9 +169,6 @@ std::optional<EmitterSample> EmissiveTriangles::Sample(const Choice& choice, con
             before += probability;
         }
         if (group < 0) return std::nullopt;  // no emitter can light this point
-    }
-    double u_triangle = 0.0;
-    if (choice.per_point) {
         u_triangle = (u_choice - before) / probability;
     } else {
         // x = (cell + fraction) / cells: the fraction is u_choice stretched

@@ -81,10 +81,10 @@ private:
         glm::dvec3 emission;
         double weight;  // choice within its object: luminance x area
     };
-    struct Group {                 // one emissive object
-        int first = 0, count = 0;  // its emitters_
-        double weight = 0.0;       // sum of its emitters' weights
-        glm::dvec3 centre{0.0};    // bounding sphere at the shutter's centre
+    struct Group {               // one emissive object
+        int first = 0;           // its first triangle in emitters_
+        double weight = 0.0;     // sum of its emitters' weights
+        glm::dvec3 centre{0.0};  // bounding sphere at the shutter's centre
         double radius = 0.0;
         PiecewiseConstant1D triangles;
     };
