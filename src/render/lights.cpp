@@ -100,8 +100,7 @@ inline SphereView ViewSphere(double power, const glm::dvec3& centre, double radi
     const double r2 = radius * radius;
     if (d2 <= r2) return {power / r2, glm::dvec3(0.0), -1.0};
     // One square root and one division for the distance: every vertex views
-    // every light. (Sample and Pdf with a Choice both use this cone, so it
-    // need not round as EntryPdf's does.)
+    // every light. Sampling and every pdf take the cone from here.
     const double inverse_d = 1.0 / std::sqrt(d2);
     const double sin_t = std::min(1.0, radius * inverse_d);
     const double sin_t2 = sin_t * sin_t;
@@ -420,15 +419,10 @@ glm::dvec3 LightSet::Escaped(const glm::dvec3& d_in) const {
 double LightSet::EntryPdf(const Entry& e, const glm::dvec3& p, const glm::dvec3& wi) const {
     switch (e.type) {
         case scene::Light::Type::Sphere: {
-            const glm::dvec3 to_center = e.position - p;
-            const double dc2 = glm::dot(to_center, to_center);
-            const double r2 = e.radius * e.radius;
-            if (dc2 <= r2) return UniformSpherePdf();
-            const double dc = std::sqrt(dc2);
-            const double sin2 = r2 / dc2;
-            const double one_minus_cos = sin2 / (1.0 + std::sqrt(std::max(0.0, 1.0 - sin2)));
-            if (!InCone(wi, to_center / dc, one_minus_cos)) return 0.0;
-            return UniformConePdfOneMinusCos(one_minus_cos);
+            const SphereView view = ViewSphere(e.weight, e.position, e.radius, p, glm::dvec3(0.0));
+            if (view.one_minus_cos < 0.0) return UniformSpherePdf();
+            if (!InCone(wi, view.axis, view.one_minus_cos)) return 0.0;
+            return UniformConePdfOneMinusCos(view.one_minus_cos);
         }
         case scene::Light::Type::Directional:
             if (e.is_delta || !InCone(wi, e.to_light, e.one_minus_cos_half_angle)) return 0.0;
@@ -472,26 +466,14 @@ std::optional<LightSample> LightSet::SampleChosen(int k, double probability, con
     glm::dvec3 wi;
     switch (e.type) {
         case scene::Light::Type::Sphere: {
-            if (choice) {  // the cone is already known
-                const double one_minus_cos = choice->cone_one_minus_cos[k];
-                wi = one_minus_cos < 0.0
-                         ? SampleUniformSphere(u)
-                         : Frame::FromZ(choice->cone_axis[k])
-                               .FromLocal(SampleUniformConeOneMinusCos(u, one_minus_cos));
-                break;
-            }
-            const glm::dvec3 to_center = e.position - p;
-            const double dc2 = glm::dot(to_center, to_center);
-            const double r2 = e.radius * e.radius;
-            if (dc2 <= r2) {
-                wi = SampleUniformSphere(u);  // inside: every direction sees the sphere
-            } else {
-                const double dc = std::sqrt(dc2);
-                const double sin2 = r2 / dc2;
-                const double one_minus_cos = sin2 / (1.0 + std::sqrt(std::max(0.0, 1.0 - sin2)));
-                wi = Frame::FromZ(to_center / dc)
-                         .FromLocal(SampleUniformConeOneMinusCos(u, one_minus_cos));
-            }
+            // The cone the choice saw from p, or (power-only choice) seen now.
+            const SphereView view =
+                choice ? SphereView{0.0, choice->cone_axis[k], choice->cone_one_minus_cos[k]}
+                       : ViewSphere(e.weight, e.position, e.radius, p, glm::dvec3(0.0));
+            wi = view.one_minus_cos < 0.0
+                     ? SampleUniformSphere(u)  // inside: every direction sees the sphere
+                     : Frame::FromZ(view.axis).FromLocal(
+                           SampleUniformConeOneMinusCos(u, view.one_minus_cos));
             break;
         }
         case scene::Light::Type::Directional:
